@@ -1,0 +1,442 @@
+//! Controllability and observability: the orthogonal staircase (Kalman) decomposition that
+//! separates the controllable from the uncontrollable modes, the numerical rank of the
+//! controllability matrix by SVD, and the Popov–Belevitch–Hautus (PBH) test per eigenvalue.
+//! Observability is the same computation on the dual pair (Aᵀ, Cᵀ).
+//!
+//! Decisions are taken on the staircase, which uses only orthogonal transformations; the
+//! controllability matrix `[B AB … Aⁿ⁻¹B]` is reported for reference but its singular values
+//! are badly scaled for stiff systems (paper A's A has entries from 1 to 6 666).
+
+use faer::{Mat, MatRef};
+use num_complex::Complex64;
+
+use crate::DesignError;
+use crate::dense::{
+    check_finite, check_shape, check_square, eigenvalues, frobenius, rank_tolerance, rank_with,
+    singular_values,
+};
+
+/// Options for the rank decisions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RankOptions {
+    /// Relative tolerance: a singular value below `relative_tolerance · ‖[A B]‖_F` counts as zero.
+    /// Default: `n² · ε · 10`, set when `None`.
+    pub relative_tolerance: Option<f64>,
+}
+
+impl Default for RankOptions {
+    /// No explicit tolerance: the default `10 n² ε` scaled by the norm of `[A B]` is used.
+    fn default() -> Self {
+        Self {
+            relative_tolerance: None,
+        }
+    }
+}
+
+/// The PBH test of one eigenvalue λ of A: `rank [λI − A, B] = n` means the mode is controllable.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PbhTest {
+    /// The eigenvalue λ.
+    pub eigenvalue: Complex64,
+    /// Smallest singular value of `[λI − A, B]`: a distance-to-uncontrollability figure for λ.
+    pub smallest_singular_value: f64,
+    /// Whether the smallest singular value is above the tolerance.
+    pub controllable: bool,
+}
+
+/// Orthogonal decomposition `Tᵀ A T = [[A_c, A_12], [0, A_u]]`, `Tᵀ B = [B_c; 0]`, where
+/// (A_c, B_c) is controllable and A_u holds the uncontrollable modes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KalmanDecomposition {
+    transform: Mat<f64>,
+    a_tilde: Mat<f64>,
+    b_tilde: Mat<f64>,
+    n_controllable: usize,
+    controllable_modes: Vec<Complex64>,
+    uncontrollable_modes: Vec<Complex64>,
+    tolerance: f64,
+}
+
+impl KalmanDecomposition {
+    /// The orthogonal transformation T (columns: controllable subspace first).
+    pub fn transform(&self) -> MatRef<'_, f64> {
+        self.transform.as_ref()
+    }
+    /// `Tᵀ A T`.
+    pub fn a_tilde(&self) -> MatRef<'_, f64> {
+        self.a_tilde.as_ref()
+    }
+    /// `Tᵀ B`.
+    pub fn b_tilde(&self) -> MatRef<'_, f64> {
+        self.b_tilde.as_ref()
+    }
+    /// The controllable block A_c.
+    pub fn a_controllable(&self) -> MatRef<'_, f64> {
+        let r = self.n_controllable;
+        self.a_tilde.as_ref().submatrix(0, 0, r, r)
+    }
+    /// The coupling block A_12 (controllable rows, uncontrollable columns).
+    pub fn a_coupling(&self) -> MatRef<'_, f64> {
+        let r = self.n_controllable;
+        let n = self.a_tilde.nrows();
+        self.a_tilde.as_ref().submatrix(0, r, r, n - r)
+    }
+    /// The uncontrollable block A_u.
+    pub fn a_uncontrollable(&self) -> MatRef<'_, f64> {
+        let r = self.n_controllable;
+        let n = self.a_tilde.nrows();
+        self.a_tilde.as_ref().submatrix(r, r, n - r, n - r)
+    }
+    /// The controllable input block B_c.
+    pub fn b_controllable(&self) -> MatRef<'_, f64> {
+        let r = self.n_controllable;
+        self.b_tilde.as_ref().subrows(0, r)
+    }
+    /// Dimension of the controllable subspace.
+    pub fn n_controllable(&self) -> usize {
+        self.n_controllable
+    }
+    /// Eigenvalues of A_c (movable by feedback).
+    pub fn controllable_modes(&self) -> &[Complex64] {
+        &self.controllable_modes
+    }
+    /// Eigenvalues of A_u (fixed under any state feedback).
+    pub fn uncontrollable_modes(&self) -> &[Complex64] {
+        &self.uncontrollable_modes
+    }
+    /// The absolute tolerance used for the rank decisions.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+}
+
+/// Everything the crate knows about the controllability of a pair.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllabilityReport {
+    /// Number of states n.
+    pub n_states: usize,
+    /// Dimension of the controllable subspace (from the orthogonal staircase).
+    pub rank: usize,
+    /// Numerical rank of the controllability matrix from its SVD (for reference).
+    pub matrix_rank: usize,
+    /// Singular values of the controllability matrix, largest first.
+    pub matrix_singular_values: Vec<f64>,
+    /// Eigenvalues of the uncontrollable part (empty when controllable).
+    pub uncontrollable_modes: Vec<Complex64>,
+    /// The PBH test for each eigenvalue of A.
+    pub pbh: Vec<PbhTest>,
+}
+
+impl ControllabilityReport {
+    /// Whether the pair is completely controllable.
+    pub fn is_controllable(&self) -> bool {
+        self.rank == self.n_states
+    }
+    /// Whether every uncontrollable mode lies in the open left half-plane.
+    pub fn is_stabilisable(&self) -> bool {
+        self.uncontrollable_modes.iter().all(|l| l.re < 0.0)
+    }
+}
+
+fn check_pair(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<usize, DesignError> {
+    let n = check_square("A", a)?;
+    if n == 0 {
+        return Err(DesignError::Empty { what: "A" });
+    }
+    check_shape("B", b, n, b.ncols())?;
+    check_finite("A", a)?;
+    check_finite("B", b)?;
+    Ok(n)
+}
+
+fn absolute_tolerance(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    options: &RankOptions,
+) -> Result<f64, DesignError> {
+    let n = a.nrows() as f64;
+    let rel = match options.relative_tolerance {
+        Some(t) if t.is_finite() && t >= 0.0 => t,
+        Some(t) => {
+            return Err(DesignError::InvalidOption {
+                name: "relative_tolerance",
+                requirement: "finite and non-negative",
+                value: t,
+            });
+        }
+        None => 10.0 * n * n * f64::EPSILON,
+    };
+    let scale = frobenius(a).hypot(frobenius(b));
+    Ok(rel * scale.max(f64::MIN_POSITIVE))
+}
+
+/// The orthogonal staircase decomposition of (A, B) into controllable and uncontrollable parts.
+///
+/// # Errors
+/// Dimension and finiteness errors on A and B; [`DesignError::InvalidOption`] for a bad tolerance.
+pub fn kalman_decomposition(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    options: &RankOptions,
+) -> Result<KalmanDecomposition, DesignError> {
+    let n = check_pair(a, b)?;
+    let tol = absolute_tolerance(a, b, options)?;
+    let mut at = a.to_owned();
+    let mut bt = b.to_owned();
+    let mut t = Mat::<f64>::identity(n, n);
+    let mut offset = 0usize;
+    // The block whose row space is reduced next: B first, then the sub-diagonal block of Ã.
+    let mut block = b.to_owned();
+    while offset < n && block.ncols() > 0 {
+        let rem = n - offset;
+        let svd = block.svd().map_err(|_| DesignError::NoConvergence {
+            what: "singular value decomposition",
+        })?;
+        let s = svd.S().column_vector();
+        let r = (0..s.nrows().min(rem)).filter(|&i| s[i] > tol).count();
+        if r == 0 {
+            break;
+        }
+        let u = svd.U().to_owned(); // rem × rem orthogonal
+        // Rows offset.. of Ã and B̃ get Uᵀ, columns offset.. of Ã and T get U.
+        let rows = u.transpose() * at.as_ref().subrows(offset, rem);
+        at.as_mut().subrows_mut(offset, rem).copy_from(&rows);
+        let cols = at.as_ref().subcols(offset, rem) * &u;
+        at.as_mut().subcols_mut(offset, rem).copy_from(&cols);
+        let brows = u.transpose() * bt.as_ref().subrows(offset, rem);
+        bt.as_mut().subrows_mut(offset, rem).copy_from(&brows);
+        let tcols = t.as_ref().subcols(offset, rem) * &u;
+        t.as_mut().subcols_mut(offset, rem).copy_from(&tcols);
+        let next_offset = offset + r;
+        block = at
+            .as_ref()
+            .submatrix(next_offset, offset, n - next_offset, r)
+            .to_owned();
+        offset = next_offset;
+    }
+    let n_c = offset;
+    // Zero the blocks that are zero in exact arithmetic (their entries are below tol).
+    for j in 0..n_c {
+        for i in n_c..n {
+            at[(i, j)] = 0.0;
+        }
+    }
+    for j in 0..bt.ncols() {
+        for i in n_c..n {
+            bt[(i, j)] = 0.0;
+        }
+    }
+    let controllable_modes = eigenvalues(at.as_ref().submatrix(0, 0, n_c, n_c))?;
+    let uncontrollable_modes = eigenvalues(at.as_ref().submatrix(n_c, n_c, n - n_c, n - n_c))?;
+    Ok(KalmanDecomposition {
+        transform: t,
+        a_tilde: at,
+        b_tilde: bt,
+        n_controllable: n_c,
+        controllable_modes,
+        uncontrollable_modes,
+        tolerance: tol,
+    })
+}
+
+/// The controllability matrix `[B AB … Aⁿ⁻¹B]` (n × nm).
+///
+/// # Errors
+/// Dimension and finiteness errors on A and B.
+pub fn controllability_matrix(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+) -> Result<Mat<f64>, DesignError> {
+    let n = check_pair(a, b)?;
+    let m = b.ncols();
+    let mut out = Mat::<f64>::zeros(n, n * m);
+    let mut block = b.to_owned();
+    for k in 0..n {
+        out.as_mut().subcols_mut(k * m, m).copy_from(&block);
+        block = a * &block;
+    }
+    Ok(out)
+}
+
+/// The PBH test `rank [λI − A, B]` for each eigenvalue λ of A, with the absolute tolerance `tol`.
+fn pbh_tests(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    tol: f64,
+) -> Result<Vec<PbhTest>, DesignError> {
+    let n = a.nrows();
+    let m = b.ncols();
+    let modes = eigenvalues(a)?;
+    let mut out = Vec::with_capacity(n);
+    for &lambda in &modes {
+        let pencil = Mat::<Complex64>::from_fn(n, n + m, |i, j| {
+            if j < n {
+                let diag = if i == j {
+                    lambda
+                } else {
+                    Complex64::new(0.0, 0.0)
+                };
+                diag - a[(i, j)]
+            } else {
+                Complex64::new(b[(i, j - n)], 0.0)
+            }
+        });
+        let s = pencil
+            .singular_values()
+            .map_err(|_| DesignError::NoConvergence {
+                what: "singular value decomposition",
+            })?;
+        let smallest = s.iter().copied().fold(f64::INFINITY, f64::min);
+        out.push(PbhTest {
+            eigenvalue: lambda,
+            smallest_singular_value: smallest,
+            controllable: smallest > tol,
+        });
+    }
+    Ok(out)
+}
+
+/// Controllability of (A, B): staircase rank, controllability-matrix rank, uncontrollable
+/// modes and the PBH test per eigenvalue.
+///
+/// # Errors
+/// Dimension and finiteness errors on A and B; [`DesignError::InvalidOption`] for a bad tolerance.
+///
+/// ```
+/// use vs_design::{controllability::{controllability, RankOptions}, dense::from_rows};
+/// // A double integrator driven through its second state is controllable.
+/// let a = from_rows("A", &[&[0.0, 1.0], &[0.0, 0.0]])?;
+/// let b = from_rows("B", &[&[0.0], &[1.0]])?;
+/// let report = controllability(a.as_ref(), b.as_ref(), &RankOptions::default())?;
+/// assert!(report.is_controllable());
+/// # Ok::<(), vs_design::DesignError>(())
+/// ```
+pub fn controllability(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    options: &RankOptions,
+) -> Result<ControllabilityReport, DesignError> {
+    let kalman = kalman_decomposition(a, b, options)?;
+    let n = a.nrows();
+    let ctrb = controllability_matrix(a, b)?;
+    let sigma = singular_values(ctrb.as_ref())?;
+    let matrix_rank = rank_with(&sigma, rank_tolerance(ctrb.nrows(), ctrb.ncols(), &sigma));
+    let pbh = pbh_tests(a, b, kalman.tolerance)?;
+    Ok(ControllabilityReport {
+        n_states: n,
+        rank: kalman.n_controllable,
+        matrix_rank,
+        matrix_singular_values: sigma,
+        uncontrollable_modes: kalman.uncontrollable_modes.clone(),
+        pbh,
+    })
+}
+
+/// Observability of (A, C): the controllability report of the dual pair (Aᵀ, Cᵀ). Its
+/// `uncontrollable_modes` are the unobservable modes of (A, C).
+///
+/// # Errors
+/// As [`controllability`], with C in the role of B.
+pub fn observability(
+    a: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    options: &RankOptions,
+) -> Result<ControllabilityReport, DesignError> {
+    let n = check_square("A", a)?;
+    check_shape("C", c, c.nrows(), n)?;
+    controllability(a.transpose(), c.transpose(), options)
+}
+
+/// The observable/unobservable decomposition of (A, C), as the Kalman decomposition of the
+/// dual pair: with T from the result, `Tᵀ Aᵀ T` is block upper triangular.
+///
+/// # Errors
+/// As [`kalman_decomposition`].
+pub fn observability_decomposition(
+    a: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    options: &RankOptions,
+) -> Result<KalmanDecomposition, DesignError> {
+    let n = check_square("A", a)?;
+    check_shape("C", c, c.nrows(), n)?;
+    kalman_decomposition(a.transpose(), c.transpose(), options)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dense::from_rows;
+
+    fn mat(rows: &[&[f64]]) -> Mat<f64> {
+        from_rows("test", rows).unwrap()
+    }
+
+    #[test]
+    fn diagonal_system_with_one_undriven_mode() {
+        // Modes −1 (driven), −2 (not driven), −3 (driven).
+        let a = mat(&[&[-1.0, 0.0, 0.0], &[0.0, -2.0, 0.0], &[0.0, 0.0, -3.0]]);
+        let b = mat(&[&[1.0], &[0.0], &[1.0]]);
+        let r = controllability(a.as_ref(), b.as_ref(), &RankOptions::default()).unwrap();
+        assert_eq!(r.rank, 2);
+        assert_eq!(r.matrix_rank, 2);
+        assert_eq!(r.uncontrollable_modes.len(), 1);
+        assert!((r.uncontrollable_modes[0] - Complex64::new(-2.0, 0.0)).norm() < 1e-12);
+        let flagged: Vec<_> = r.pbh.iter().filter(|t| !t.controllable).collect();
+        assert_eq!(flagged.len(), 1);
+        assert!((flagged[0].eigenvalue.re + 2.0).abs() < 1e-12);
+        assert!(r.is_stabilisable());
+    }
+
+    #[test]
+    fn decomposition_is_orthogonal_similarity() {
+        let a = mat(&[
+            &[1.0, 2.0, 0.0, 0.5],
+            &[0.0, -1.0, 0.0, 1.0],
+            &[3.0, 0.0, -2.0, 0.0],
+            &[0.0, 0.0, 0.0, -4.0],
+        ]);
+        // The last state is not reached from the input (row 4 of A has only the diagonal).
+        let b = mat(&[&[1.0], &[0.0], &[0.0], &[0.0]]);
+        let k = kalman_decomposition(a.as_ref(), b.as_ref(), &RankOptions::default()).unwrap();
+        let t = k.transform();
+        let ident = t.transpose() * t;
+        let err = (&ident - Mat::<f64>::identity(4, 4)).norm_l2();
+        assert!(err < 1e-13);
+        let back = t * k.a_tilde() * t.transpose();
+        assert!((&back - &a).norm_l2() < 1e-12);
+        // Controllable: x1 → x3 (A[2,0] = 3); x2 and x4 are not reached.
+        assert_eq!(k.n_controllable(), 2);
+        let mut un = k.uncontrollable_modes().to_vec();
+        crate::dense::sort_eigenvalues(&mut un);
+        assert!((un[0].re + 4.0).abs() < 1e-12 && (un[1].re + 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn observability_is_the_dual() {
+        let a = mat(&[&[0.0, 1.0], &[-2.0, -3.0]]);
+        let c = mat(&[&[1.0, 0.0]]);
+        let r = observability(a.as_ref(), c.as_ref(), &RankOptions::default()).unwrap();
+        assert!(r.is_controllable());
+        let c_bad = mat(&[&[1.0, 1.0]]);
+        // The eigenvector of −1 is [1, −1], which C = [1 1] annihilates: mode −1 is unobservable.
+        let r2 = observability(a.as_ref(), c_bad.as_ref(), &RankOptions::default()).unwrap();
+        assert_eq!(r2.rank, 1);
+        assert!((r2.uncontrollable_modes[0].re + 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rejects_bad_tolerance() {
+        let a = mat(&[&[0.0]]);
+        let b = mat(&[&[1.0]]);
+        let opts = RankOptions {
+            relative_tolerance: Some(-1.0),
+        };
+        assert!(matches!(
+            controllability(a.as_ref(), b.as_ref(), &opts),
+            Err(DesignError::InvalidOption {
+                name: "relative_tolerance",
+                ..
+            })
+        ));
+    }
+}

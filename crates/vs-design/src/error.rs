@@ -1,0 +1,206 @@
+//! The error type of the design layer.
+//!
+//! Every fallible function of `vs-design` returns [`DesignError`]; each variant carries the
+//! numbers a user needs to see what is wrong with the input (dimensions, the offending entry,
+//! the rank found, the condition number reached).
+
+use num_complex::Complex64;
+
+/// What can go wrong in a design-time computation.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum DesignError {
+    /// A matrix has the wrong shape for the role it plays.
+    #[error("{what} must be {expected_rows}×{expected_cols}, found {rows}×{cols}")]
+    DimensionMismatch {
+        /// Which matrix or argument.
+        what: &'static str,
+        /// Rows required.
+        expected_rows: usize,
+        /// Columns required.
+        expected_cols: usize,
+        /// Rows given.
+        rows: usize,
+        /// Columns given.
+        cols: usize,
+    },
+    /// A matrix that must be square is not.
+    #[error("{what} must be square, found {rows}×{cols}")]
+    NotSquare {
+        /// Which matrix.
+        what: &'static str,
+        /// Rows given.
+        rows: usize,
+        /// Columns given.
+        cols: usize,
+    },
+    /// A matrix or vector has no rows or no columns where at least one is needed.
+    #[error("{what} is empty")]
+    Empty {
+        /// Which matrix or list.
+        what: &'static str,
+    },
+    /// The rows of a matrix given as nested slices have different lengths.
+    #[error("row {row} of {what} has {len} entries, row 0 has {expected}")]
+    RaggedRows {
+        /// Which matrix.
+        what: &'static str,
+        /// The first row whose length differs.
+        row: usize,
+        /// Its length.
+        len: usize,
+        /// The length of row 0.
+        expected: usize,
+    },
+    /// An entry is NaN or infinite.
+    #[error("{what}[{row}, {col}] is not finite ({value})")]
+    NonFinite {
+        /// Which matrix.
+        what: &'static str,
+        /// Row of the entry.
+        row: usize,
+        /// Column of the entry.
+        col: usize,
+        /// The value found.
+        value: f64,
+    },
+    /// A requested eigenvalue is NaN or infinite.
+    #[error("requested pole {index} is not finite ({pole})")]
+    NonFinitePole {
+        /// Position in the requested list.
+        index: usize,
+        /// The value given.
+        pole: Complex64,
+    },
+    /// A tolerance or limit in an options struct is out of range.
+    #[error("option {name} must be {requirement}, found {value}")]
+    InvalidOption {
+        /// The option's field name.
+        name: &'static str,
+        /// What it must satisfy.
+        requirement: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The pair (A, B) is not completely controllable where that is required.
+    #[error(
+        "the pair (A, B) is not controllable: rank {rank} of {n_states} (uncontrollable modes {uncontrollable_modes:?})"
+    )]
+    Uncontrollable {
+        /// Dimension of the controllable subspace.
+        rank: usize,
+        /// Number of states.
+        n_states: usize,
+        /// Eigenvalues of the uncontrollable part.
+        uncontrollable_modes: Vec<Complex64>,
+    },
+    /// The pair has an uncontrollable mode in the closed right half-plane, so no gain can stabilise it.
+    #[error(
+        "the pair is not stabilisable: uncontrollable mode {mode} has a non-negative real part"
+    )]
+    Unstabilisable {
+        /// The offending uncontrollable eigenvalue.
+        mode: Complex64,
+    },
+    /// The request would move an uncontrollable mode, which no feedback can do.
+    #[error(
+        "uncontrollable mode {mode} is not among the requested poles; it cannot be moved (the nearest request is {nearest_request})"
+    )]
+    UncontrollableModeMoved {
+        /// The uncontrollable eigenvalue.
+        mode: Complex64,
+        /// The requested pole closest to it.
+        nearest_request: Complex64,
+    },
+    /// The number of requested poles matches neither the state dimension nor the controllable dimension.
+    #[error("{requested} poles requested, but {assignable} can be assigned ({n_states} states)")]
+    PoleCountMismatch {
+        /// Poles given.
+        requested: usize,
+        /// Dimension of the controllable subspace.
+        assignable: usize,
+        /// Number of states.
+        n_states: usize,
+    },
+    /// A complex requested pole has no conjugate partner of the same multiplicity.
+    #[error("requested pole {pole} has no complex-conjugate partner")]
+    MissingConjugate {
+        /// The pole without a partner.
+        pole: Complex64,
+    },
+    /// A pole is requested more often than the number of independent inputs allows.
+    #[error(
+        "pole {pole} requested {multiplicity} times, but rank(B) = {rank_b} allows at most that many"
+    )]
+    PoleMultiplicity {
+        /// The repeated pole.
+        pole: Complex64,
+        /// How often it was requested.
+        multiplicity: usize,
+        /// The rank of the input matrix.
+        rank_b: usize,
+    },
+    /// A problem is too ill-conditioned to give a trustworthy answer.
+    #[error(
+        "{what} is ill-conditioned: condition number {condition:.3e} exceeds the limit {limit:.3e}"
+    )]
+    IllConditioned {
+        /// What was being computed.
+        what: &'static str,
+        /// The condition number estimate.
+        condition: f64,
+        /// The limit set in the options.
+        limit: f64,
+    },
+    /// The achieved closed-loop poles miss the requested ones by more than the tolerance.
+    #[error(
+        "placement missed the requested poles: relative error {accuracy:.3e} exceeds the tolerance {tolerance:.3e}"
+    )]
+    PlacementInaccurate {
+        /// Largest relative distance between achieved and requested poles.
+        accuracy: f64,
+        /// The tolerance set in the options.
+        tolerance: f64,
+        /// The closed-loop eigenvalues obtained.
+        achieved: Vec<Complex64>,
+    },
+    /// The input matrix does not have full column rank.
+    #[error("{what} must have full column rank {n_cols}, found rank {rank}")]
+    RankDeficient {
+        /// Which matrix.
+        what: &'static str,
+        /// The numerical rank found.
+        rank: usize,
+        /// The number of columns.
+        n_cols: usize,
+    },
+    /// A matrix that must be invertible is numerically singular.
+    #[error("{what} is singular (reciprocal condition {rcond:.3e})")]
+    Singular {
+        /// Which matrix (e.g. `CB`, `M`, `C12`).
+        what: &'static str,
+        /// Its reciprocal condition number (smallest over largest singular value).
+        rcond: f64,
+    },
+    /// A user-given transformation does not bring B to regular form `MB = [0; B2]`.
+    #[error(
+        "M does not give the regular form: the top {n_zero_rows} rows of MB reach {largest:.3e} (tolerance {tolerance:.3e})"
+    )]
+    NotRegularForm {
+        /// Rows of `MB` that must vanish (n − m).
+        n_zero_rows: usize,
+        /// The largest magnitude found in them.
+        largest: f64,
+        /// The tolerance applied.
+        tolerance: f64,
+    },
+    /// The system matrix has no proper invariant-zero structure (the Rosenbrock pencil is singular).
+    #[error("the Rosenbrock pencil is singular: every complex number is an invariant zero")]
+    DegenerateZeros,
+    /// A decomposition of faer did not converge.
+    #[error("{what} did not converge")]
+    NoConvergence {
+        /// Which decomposition.
+        what: &'static str,
+    },
+}

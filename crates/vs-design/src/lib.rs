@@ -1,0 +1,34 @@
+//! Design-time numerics for variable-structure (sliding-mode) control, on faer.
+//!
+//! - [`StateSpace`]: a validated LTI model.
+//! - [`controllability`]: staircase (Kalman) decomposition, controllability-matrix rank, PBH
+//!   tests, and their observability duals.
+//! - [`dense`]: matrix construction, validation, eigenvalues and the faer ↔ nalgebra boundary.
+//!
+//! Every fallible function returns [`DesignError`].
+//!
+//! ```
+//! use vs_design::{StateSpace, dense::from_rows};
+//! let sys = StateSpace::from_pair(
+//!     from_rows("A", &[&[0.0, 1.0], &[-2.0, -3.0]])?,
+//!     from_rows("B", &[&[0.0], &[1.0]])?,
+//! )?;
+//! let poles = sys.poles()?;
+//! assert!((poles[0].re + 2.0).abs() < 1e-12 && (poles[1].re + 1.0).abs() < 1e-12);
+//! # Ok::<(), vs_design::DesignError>(())
+//! ```
+
+pub mod controllability;
+pub mod dense;
+mod error;
+mod state_space;
+
+pub use error::DesignError;
+pub use faer::Mat;
+pub use num_complex::Complex64;
+pub use state_space::StateSpace;
+
+/// The README's examples, compiled and run as doctests.
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
