@@ -1,3 +1,10 @@
-//! Plant models (DC motor with gear backlash, Boeing 747 lateral dynamics), the backlash describing function and hard nonlinear elements.
+//! Plant models (the DC motor with gear backlash of paper A, the Boeing 747 lateral dynamics
+//! of paper B), the backlash describing function, and hard nonlinear elements (backlash, dead
+//! zone, saturation, friction, relay, the extended hysteresis of paper B).
 //!
-//! Work in progress: see the project's issues for what this crate will hold.
+//! The run-time interface the simulator steps is in [`block`].
+
+pub mod block;
+mod error;
+
+pub use error::PlantError;

@@ -1,0 +1,22 @@
+//! The error type of the plant layer.
+
+use vs_design::DesignError;
+
+/// What can go wrong when building a plant model or a nonlinear element.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlantError {
+    /// A physical or element parameter is non-finite or outside its admissible range.
+    #[error("parameter {name} = {value} is invalid: it must be {requirement}")]
+    InvalidParameter {
+        /// The parameter's name, as in the struct or the paper.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must satisfy.
+        requirement: &'static str,
+    },
+    /// An error of the design layer (dimensions, non-finite matrices, …).
+    #[error(transparent)]
+    Design(#[from] DesignError),
+}
