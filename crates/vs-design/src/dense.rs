@@ -112,7 +112,6 @@ pub(crate) fn rank_with(sigma: &[f64], tolerance: f64) -> usize {
 }
 
 /// Reciprocal condition number σ_min / σ_max of a square matrix (0 for a singular or empty one).
-#[allow(dead_code)] // used by the modules that follow
 pub(crate) fn rcond(m: MatRef<'_, f64>) -> Result<f64, DesignError> {
     let s = singular_values(m)?;
     match (s.first(), s.last()) {
@@ -123,7 +122,6 @@ pub(crate) fn rcond(m: MatRef<'_, f64>) -> Result<f64, DesignError> {
 
 /// Returns `m⁻¹`, or [`DesignError::Singular`] when its reciprocal condition is below
 /// `min_rcond`.
-#[allow(dead_code)] // used by the modules that follow
 pub(crate) fn inverse(
     what: &'static str,
     m: MatRef<'_, f64>,
@@ -138,31 +136,8 @@ pub(crate) fn inverse(
     Ok(m.full_piv_lu().inverse())
 }
 
-/// An orthonormal basis of the column space of `m` (numerical rank from the SVD with the
-/// given absolute tolerance), and of its orthogonal complement.
-#[allow(dead_code)] // used by the modules that follow
-pub(crate) fn range_and_complement(
-    m: MatRef<'_, f64>,
-    tolerance: f64,
-) -> Result<(Mat<f64>, Mat<f64>), DesignError> {
-    let n = m.nrows();
-    if m.ncols() == 0 {
-        return Ok((Mat::zeros(n, 0), Mat::identity(n, n)));
-    }
-    let svd = m.svd().map_err(|_| DesignError::NoConvergence {
-        what: "singular value decomposition",
-    })?;
-    let u = svd.U();
-    let s = svd.S().column_vector();
-    let r = (0..s.nrows().min(n)).filter(|&i| s[i] > tolerance).count();
-    let range = u.subcols(0, r).to_owned();
-    let complement = u.subcols(r, n - r).to_owned();
-    Ok((range, complement))
-}
-
 /// An orthonormal basis of the null space of `m` (right singular vectors of the singular
 /// values at or below `tolerance`).
-#[allow(dead_code)] // used by the modules that follow
 pub(crate) fn null_space(m: MatRef<'_, f64>, tolerance: f64) -> Result<Mat<f64>, DesignError> {
     let n = m.ncols();
     if m.nrows() == 0 {

@@ -3,6 +3,10 @@
 //! - [`StateSpace`]: a validated LTI model.
 //! - [`controllability`]: staircase (Kalman) decomposition, controllability-matrix rank, PBH
 //!   tests, and their observability duals.
+//! - [`regular_form`]: the Utkin–Young regular form `MB = [0; B2]` (QR-based or user-given M).
+//! - [`sliding`]: equivalent-control dynamics and sliding eigenvalues of any switching matrix C.
+//! - [`model_following`]: Erzberger's perfect model-following conditions with residuals.
+//! - [`zeros`]: invariant zeros (Rosenbrock pencil, and the zero dynamics as a cross-check).
 //! - [`dense`]: matrix construction, validation, eigenvalues and the faer ↔ nalgebra boundary.
 //!
 //! Every fallible function returns [`DesignError`].
@@ -21,7 +25,11 @@
 pub mod controllability;
 pub mod dense;
 mod error;
+pub mod model_following;
+pub mod regular_form;
+pub mod sliding;
 mod state_space;
+pub mod zeros;
 
 pub use error::DesignError;
 pub use faer::Mat;
