@@ -1,3 +1,7 @@
-//! Sliding-mode controllers: variable-structure model following (paper A) and observer-based output zeroing with hysteresis (paper B).
-//!
-//! Work in progress: see the project's issues for what this crate will hold.
+//! Sliding-mode controllers: paper A's variable-structure model-following controller
+//! ([`model_following`]) and, later, paper B's observer-based output zeroing with hysteresis.
+
+mod error;
+pub mod model_following;
+
+pub use error::ControlError;

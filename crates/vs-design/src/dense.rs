@@ -120,9 +120,10 @@ pub(crate) fn rcond(m: MatRef<'_, f64>) -> Result<f64, DesignError> {
     }
 }
 
-/// Returns `m⁻¹`, or [`DesignError::Singular`] when its reciprocal condition is below
+/// Returns `m⁻¹` (full-pivot LU), or [`DesignError::Singular`] naming `what` when its reciprocal
+/// condition (from the SVD) is below
 /// `min_rcond`.
-pub(crate) fn inverse(
+pub fn inverse(
     what: &'static str,
     m: MatRef<'_, f64>,
     min_rcond: f64,

@@ -1,0 +1,176 @@
+//! The run-time law of paper A's model-following sliding-mode controller (eqs A.5, A.6, A.10
+//! of `docs/derivations/paper-a-control-law.md`):
+//!
+//! ```text
+//! e = x_m − x_p,   S = C e,
+//! u_eq = (C B̂)⁻¹ [C A_m e + C (A_m − Â_p) x_p + C B_m r − C D F̂],
+//! ρ = |C| ā |x_p| + |C D| f̄ + |C| b̄ |u_eq|,
+//! k = max(k₀, (max_i ρ_i + η) / (1 − β)),
+//! u = u_eq + (C B̂)⁻¹ k σ(S),    σ = sgn or sat(·/φ), component-wise.
+//! ```
+//!
+//! Everything is on fixed-size nalgebra matrices precomputed by
+//! [`super::design::ModelFollowingDesign::controller`]; a step allocates nothing.
+
+use nalgebra::{SMatrix, SVector};
+
+use crate::ControlError;
+
+/// The switching function σ applied component-wise to S.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SwitchingFunction {
+    /// `sgn(S_i)` (with `sgn(0) = 0`): ideal sliding, chattering under sampling.
+    Sign,
+    /// `sat(S_i / φ)`: a boundary layer of half-width φ > 0.
+    BoundaryLayer {
+        /// The layer half-width φ.
+        width: f64,
+    },
+}
+
+impl SwitchingFunction {
+    /// Checks the layer width.
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidParameter`] for a non-positive or non-finite width.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        match *self {
+            Self::Sign => Ok(()),
+            Self::BoundaryLayer { width } if width.is_finite() && width > 0.0 => Ok(()),
+            Self::BoundaryLayer { width } => Err(ControlError::InvalidParameter {
+                name: "boundary layer width",
+                value: width,
+                requirement: "finite and positive",
+            }),
+        }
+    }
+
+    /// σ(s).
+    #[inline]
+    pub fn apply(&self, s: f64) -> f64 {
+        match *self {
+            Self::Sign => {
+                if s > 0.0 {
+                    1.0
+                } else if s < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                }
+            }
+            Self::BoundaryLayer { width } => (s / width).clamp(-1.0, 1.0),
+        }
+    }
+}
+
+/// What the controller measures at a sample: model state, plant state, model input and the
+/// measured exogenous input F̂ (zero when it is not measured).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelFollowingMeasurement<const N: usize, const Q: usize, const ND: usize> {
+    /// The reference-model state x_m.
+    pub x_m: SVector<f64, N>,
+    /// The plant state x_p.
+    pub x_p: SVector<f64, N>,
+    /// The model input r.
+    pub r: SVector<f64, Q>,
+    /// The measured exogenous input F̂.
+    pub f_hat: SVector<f64, ND>,
+}
+
+/// The precomputed matrices of the law (built by the design).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LawMatrices<const N: usize, const M: usize, const Q: usize, const ND: usize> {
+    pub(crate) c: SMatrix<f64, M, N>,
+    pub(crate) g_inv: SMatrix<f64, M, M>,
+    pub(crate) c_am: SMatrix<f64, M, N>,
+    pub(crate) c_am_minus_ap: SMatrix<f64, M, N>,
+    pub(crate) c_bm: SMatrix<f64, M, Q>,
+    pub(crate) c_d: SMatrix<f64, M, ND>,
+    pub(crate) abs_c_abar: SMatrix<f64, M, N>,
+    pub(crate) abs_cd_fbar: SMatrix<f64, M, 1>,
+    pub(crate) abs_c_bbar: SMatrix<f64, M, M>,
+}
+
+/// Paper A's VSMFC on fixed-size matrices.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelFollowingController<const N: usize, const M: usize, const Q: usize, const ND: usize>
+{
+    law: LawMatrices<N, M, Q, ND>,
+    inv_one_minus_beta: f64,
+    eta: f64,
+    gain_floor: f64,
+    switching: SwitchingFunction,
+    last_s: SVector<f64, M>,
+    last_gain: f64,
+    last_u_eq: SVector<f64, M>,
+}
+
+impl<const N: usize, const M: usize, const Q: usize, const ND: usize>
+    ModelFollowingController<N, M, Q, ND>
+{
+    pub(crate) fn from_parts(
+        law: LawMatrices<N, M, Q, ND>,
+        beta: f64,
+        eta: f64,
+        gain_floor: f64,
+        switching: SwitchingFunction,
+    ) -> Self {
+        Self {
+            law,
+            inv_one_minus_beta: 1.0 / (1.0 - beta),
+            eta,
+            gain_floor,
+            switching,
+            last_s: SVector::zeros(),
+            last_gain: 0.0,
+            last_u_eq: SVector::zeros(),
+        }
+    }
+
+    /// The sliding variable `S = C (x_m − x_p)` of a measurement (no state change).
+    #[inline]
+    pub fn sliding_variable(&self, meas: &ModelFollowingMeasurement<N, Q, ND>) -> SVector<f64, M> {
+        self.law.c * (meas.x_m - meas.x_p)
+    }
+
+    /// Computes the control for one sample.
+    #[inline]
+    pub fn control(&mut self, meas: &ModelFollowingMeasurement<N, Q, ND>) -> SVector<f64, M> {
+        let law = &self.law;
+        let e = meas.x_m - meas.x_p;
+        let s = law.c * e;
+        let v =
+            law.c_am * e + law.c_am_minus_ap * meas.x_p + law.c_bm * meas.r - law.c_d * meas.f_hat;
+        let u_eq = law.g_inv * v;
+        let rho = law.abs_c_abar * meas.x_p.abs() + law.abs_cd_fbar + law.abs_c_bbar * u_eq.abs();
+        let k = ((rho.max() + self.eta) * self.inv_one_minus_beta).max(self.gain_floor);
+        let sigma = s.map(|si| self.switching.apply(si));
+        self.last_s = s;
+        self.last_gain = k;
+        self.last_u_eq = u_eq;
+        u_eq + law.g_inv * (sigma * k)
+    }
+
+    /// The sliding variable at the last sample.
+    pub fn last_sliding_variable(&self) -> SVector<f64, M> {
+        self.last_s
+    }
+    /// The switching gain k at the last sample.
+    pub fn last_gain(&self) -> f64 {
+        self.last_gain
+    }
+    /// The equivalent control at the last sample.
+    pub fn last_equivalent_control(&self) -> SVector<f64, M> {
+        self.last_u_eq
+    }
+    /// The switching function in use.
+    pub fn switching(&self) -> SwitchingFunction {
+        self.switching
+    }
+    /// Forgets the last sample.
+    pub fn reset(&mut self) {
+        self.last_s = SVector::zeros();
+        self.last_gain = 0.0;
+        self.last_u_eq = SVector::zeros();
+    }
+}

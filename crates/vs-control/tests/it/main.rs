@@ -1,0 +1,4 @@
+//! Integration tests of vs-control, compiled as one binary.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod model_following;
