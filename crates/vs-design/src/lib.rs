@@ -3,6 +3,8 @@
 //! - [`StateSpace`]: a validated LTI model.
 //! - [`controllability`]: staircase (Kalman) decomposition, controllability-matrix rank, PBH
 //!   tests, and their observability duals.
+//! - [`placement`]: pole placement by state feedback (single-input, robust multi-input, partially
+//!   controllable pairs) and observer gains by duality.
 //! - [`dense`]: matrix construction, validation, eigenvalues and the faer ↔ nalgebra boundary.
 //!
 //! Every fallible function returns [`DesignError`].
@@ -21,6 +23,7 @@
 pub mod controllability;
 pub mod dense;
 mod error;
+pub mod placement;
 mod state_space;
 
 pub use error::DesignError;

@@ -1,0 +1,387 @@
+//! Pole placement by state feedback: find a real gain K (m×n) with
+//! `eig(A − B K) = {λ₁ … λ_n}`, and, through the dual pair (Aᵀ, Cᵀ), an observer gain L with
+//! `eig(A − L C) = {λ₁ … λ_n}`.
+//!
+//! This is the design step that paper A uses for its switching surface (the poles −4 and −6
+//! assigned on a pair with one uncontrollable mode) and that paper B uses for the gain L of its
+//! reduced-order observer, eq. (4). The methods are:
+//!
+//! - single input: Ackermann's formula, or the same formula evaluated on the controller
+//!   Hessenberg form reached by orthogonal transformations ([`siso`]);
+//! - several inputs: the robust eigenstructure assignment of Kautsky, Nichols and Van Dooren
+//!   (1985), method 0, which chooses the closed-loop eigenvectors as orthogonal as the
+//!   admissible subspaces allow ([`robust`]);
+//! - a pair that is not completely controllable is split by the staircase decomposition,
+//!   placed on its controllable part and mapped back ([`partial`]).
+//!
+//! Every result is checked on the closed loop: its eigenvalues are recomputed from `A − B K`,
+//! and a miss beyond [`PlacementOptions::tolerance`] is an error, never a result.
+//!
+//! ```
+//! use vs_design::{Complex64, dense::from_rows};
+//! use vs_design::placement::{place_poles, PlacementOptions};
+//! // Double integrator, poles −2 ± 1i: K = [5, 4].
+//! let a = from_rows("A", &[&[0.0, 1.0], &[0.0, 0.0]])?;
+//! let b = from_rows("B", &[&[0.0], &[1.0]])?;
+//! let poles = [Complex64::new(-2.0, 1.0), Complex64::new(-2.0, -1.0)];
+//! let p = place_poles(a.as_ref(), b.as_ref(), &poles, &PlacementOptions::default())?;
+//! assert!((p.gain()[(0, 0)] - 5.0).abs() < 1e-12 && (p.gain()[(0, 1)] - 4.0).abs() < 1e-12);
+//! assert!(p.accuracy() < 1e-12);
+//! # Ok::<(), vs_design::DesignError>(())
+//! ```
+
+mod observer;
+mod partial;
+mod poles;
+mod robust;
+mod siso;
+
+use faer::{Mat, MatRef};
+use num_complex::Complex64;
+
+use crate::DesignError;
+use crate::controllability::{RankOptions, kalman_decomposition};
+use crate::dense::{
+    check_finite, check_shape, check_square, eigenvalues, relative_spectrum_distance,
+};
+
+pub use observer::{ObserverPlacement, place_observer};
+pub use poles::{CONJUGATE_TOLERANCE, MULTIPLICITY_TOLERANCE};
+
+/// Which algorithm computes the gain.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlacementMethod {
+    /// [`PlacementMethod::ControllerHessenberg`] when rank(B) = 1, [`PlacementMethod::Robust`]
+    /// otherwise.
+    Auto,
+    /// Ackermann's formula `K = e_nᵀ 𝒞⁻¹ p(A)` with the controllability matrix 𝒞 (single input
+    /// only). Refused with [`DesignError::IllConditioned`] when `cond(𝒞)` exceeds
+    /// [`PlacementOptions::max_condition`]; kept for comparison, it is the least accurate method.
+    Ackermann,
+    /// Ackermann's formula on the controller Hessenberg form `(QᵀAQ, QᵀB) = (H, β e₁)` reached by
+    /// Householder reflections, where 𝒞 is triangular and is inverted by one division (single
+    /// input only).
+    ControllerHessenberg,
+    /// Kautsky–Nichols–Van Dooren method 0: eigenvectors chosen in their admissible subspaces to
+    /// make the eigenvector matrix well conditioned. Works for any rank(B), including 1.
+    Robust,
+}
+
+/// Options of [`place_poles`] and [`place_observer`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlacementOptions {
+    /// The algorithm. Default [`PlacementMethod::Auto`].
+    pub method: PlacementMethod,
+    /// Relative accuracy required of the achieved poles, measured by
+    /// [`crate::dense::relative_spectrum_distance`] (largest distance divided by
+    /// `max(1, max |λ|)`, like MATLAB `place`'s `prec`). It also decides whether an
+    /// uncontrollable mode coincides with a requested pole. Default `1e-6`; must be finite and
+    /// positive.
+    pub tolerance: f64,
+    /// Largest accepted 2-norm condition number of the closed-loop eigenvector matrix (unit
+    /// columns) of the controllable part, and, for [`PlacementMethod::Ackermann`], of the
+    /// controllability matrix. Default `1e12`; must be at least 1 (infinity disables the check).
+    pub max_condition: f64,
+    /// Most sweeps of the robust method over all eigenvectors. Default 50; must be at least 1.
+    pub max_sweeps: usize,
+    /// Accept an uncontrollable mode with `Re λ ≥ 0` (the closed loop is then unstable).
+    /// Default `false`: such a mode is [`DesignError::Unstabilisable`].
+    pub allow_unstabilisable: bool,
+    /// Refuse any pair that is not completely controllable with
+    /// [`DesignError::Uncontrollable`], as MATLAB `place` does. Default `false`: uncontrollable
+    /// modes are kept and reported.
+    pub require_controllable: bool,
+    /// Rank decisions of the staircase decomposition (controllable subspace, rank of B).
+    pub rank: RankOptions,
+}
+
+impl Default for PlacementOptions {
+    /// `Auto`, tolerance `1e-6`, condition limit `1e12`, 50 sweeps, unstabilisable pairs refused,
+    /// uncontrollable (but stabilisable) pairs accepted, default rank tolerance.
+    fn default() -> Self {
+        Self {
+            method: PlacementMethod::Auto,
+            tolerance: 1e-6,
+            max_condition: 1e12,
+            max_sweeps: 50,
+            allow_unstabilisable: false,
+            require_controllable: false,
+            rank: RankOptions::default(),
+        }
+    }
+}
+
+impl PlacementOptions {
+    fn validate(&self) -> Result<(), DesignError> {
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return Err(DesignError::InvalidOption {
+                name: "tolerance",
+                requirement: "finite and positive",
+                value: self.tolerance,
+            });
+        }
+        if !(self.max_condition >= 1.0) {
+            return Err(DesignError::InvalidOption {
+                name: "max_condition",
+                requirement: "at least 1",
+                value: self.max_condition,
+            });
+        }
+        if self.max_sweeps == 0 {
+            return Err(DesignError::InvalidOption {
+                name: "max_sweeps",
+                requirement: "at least 1",
+                value: 0.0,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// A state-feedback gain K with `eig(A − B K)` = requested ∪ uncontrollable modes, and the
+/// figures that say how well it was achieved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Placement {
+    gain: Mat<f64>,
+    requested: Vec<Complex64>,
+    uncontrollable_modes: Vec<Complex64>,
+    achieved: Vec<Complex64>,
+    accuracy: f64,
+    eigenvector_condition: f64,
+    controllability_condition: Option<f64>,
+    method: PlacementMethod,
+    sweeps: usize,
+}
+
+impl Placement {
+    /// The gain K (m×n) of `u = −K x`.
+    pub fn gain(&self) -> MatRef<'_, f64> {
+        self.gain.as_ref()
+    }
+    /// The poles that were assigned (the request minus the poles consumed by uncontrollable
+    /// modes), sorted.
+    pub fn requested(&self) -> &[Complex64] {
+        &self.requested
+    }
+    /// The uncontrollable modes, left where they are, sorted.
+    pub fn uncontrollable_modes(&self) -> &[Complex64] {
+        &self.uncontrollable_modes
+    }
+    /// The eigenvalues of `A − B K`, recomputed from the closed loop, sorted.
+    pub fn achieved(&self) -> &[Complex64] {
+        &self.achieved
+    }
+    /// Relative distance between [`Placement::achieved`] and requested ∪ uncontrollable modes.
+    pub fn accuracy(&self) -> f64 {
+        self.accuracy
+    }
+    /// 2-norm condition number of the eigenvector matrix (unit columns) of the controllable part
+    /// of the closed loop: the sensitivity of the placed poles to perturbations.
+    pub fn eigenvector_condition(&self) -> f64 {
+        self.eigenvector_condition
+    }
+    /// 2-norm condition number of the controllability matrix of the controllable part, for the
+    /// single-input methods (`None` for the robust method).
+    pub fn controllability_condition(&self) -> Option<f64> {
+        self.controllability_condition
+    }
+    /// The method actually used (never `Auto`).
+    pub fn method(&self) -> PlacementMethod {
+        self.method
+    }
+    /// Sweeps of the robust method (0 for the single-input methods).
+    pub fn sweeps(&self) -> usize {
+        self.sweeps
+    }
+}
+
+/// What a method returns for the controllable part.
+struct PartialGain {
+    gain: Mat<f64>,
+    controllability_condition: Option<f64>,
+    sweeps: usize,
+}
+
+/// Places the poles of `A − B K`.
+///
+/// `poles` holds either n values (every uncontrollable mode must then be among them, and is
+/// consumed) or `n_controllable` values (all assigned; the uncontrollable modes stay and are
+/// reported). Complex poles must come in conjugate pairs (partner within
+/// [`CONJUGATE_TOLERANCE`]); the member with positive imaginary part and its exact conjugate
+/// are assigned, so K is real. No pole may be requested more than rank(B) times (poles within
+/// [`MULTIPLICITY_TOLERANCE`] count as equal). An input matrix with dependent columns is
+/// handled by placing with `U_r Σ_r` from its SVD `B = U_r Σ_r V_rᵀ` and returning
+/// `K = V_r K̂`, the gain of least norm in the input directions.
+///
+/// # Errors
+/// - shape and finiteness of A and B: [`DesignError::NotSquare`],
+///   [`DesignError::DimensionMismatch`], [`DesignError::NonFinite`], [`DesignError::Empty`];
+/// - the request: [`DesignError::NonFinitePole`], [`DesignError::MissingConjugate`],
+///   [`DesignError::PoleCountMismatch`], [`DesignError::PoleMultiplicity`];
+/// - the pair: [`DesignError::Uncontrollable`] (only with `require_controllable`),
+///   [`DesignError::Unstabilisable`], [`DesignError::UncontrollableModeMoved`];
+/// - the options: [`DesignError::InvalidOption`] (also for a single-input method with
+///   rank(B) ≥ 2);
+/// - the outcome: [`DesignError::IllConditioned`], [`DesignError::PlacementInaccurate`].
+pub fn place_poles(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    poles: &[Complex64],
+    options: &PlacementOptions,
+) -> Result<Placement, DesignError> {
+    options.validate()?;
+    let n = check_square("A", a)?;
+    if n == 0 {
+        return Err(DesignError::Empty { what: "A" });
+    }
+    check_shape("B", b, n, b.ncols())?;
+    if b.ncols() == 0 {
+        return Err(DesignError::Empty { what: "B" });
+    }
+    check_finite("A", a)?;
+    check_finite("B", b)?;
+    poles::check_request(poles)?;
+
+    let kalman = kalman_decomposition(a, b, &options.rank)?;
+    let n_c = kalman.n_controllable();
+    let mut modes = kalman.uncontrollable_modes().to_vec();
+    crate::dense::sort_eigenvalues(&mut modes);
+    if options.require_controllable && n_c < n {
+        return Err(DesignError::Uncontrollable {
+            rank: n_c,
+            n_states: n,
+            uncontrollable_modes: modes,
+        });
+    }
+    let assigned = partial::assigned_poles(poles, &modes, n, n_c, options)?;
+    let a_c = kalman.a_controllable();
+    let b_c = kalman.b_controllable();
+
+    let (b_reduced, input_map) = partial::independent_inputs(b_c, kalman.tolerance())?;
+    let rank_b = b_reduced.ncols();
+    poles::check_multiplicity(&assigned, rank_b)?;
+    let method = match (options.method, rank_b) {
+        (PlacementMethod::Auto, 1) => PlacementMethod::ControllerHessenberg,
+        (PlacementMethod::Auto, _) => PlacementMethod::Robust,
+        (PlacementMethod::Ackermann | PlacementMethod::ControllerHessenberg, r) if r > 1 => {
+            return Err(DesignError::InvalidOption {
+                name: "method",
+                requirement: "a single-input method (Ackermann, ControllerHessenberg) needs rank(B) = 1",
+                value: r as f64,
+            });
+        }
+        (m, _) => m,
+    };
+
+    let slots = poles::pair_up(&assigned)?;
+    let part = if n_c == 0 {
+        PartialGain {
+            gain: Mat::zeros(rank_b, 0),
+            controllability_condition: None,
+            sweeps: 0,
+        }
+    } else {
+        match method {
+            PlacementMethod::Ackermann => {
+                siso::ackermann(a_c, b_reduced.as_ref(), &slots, options.max_condition)?
+            }
+            PlacementMethod::ControllerHessenberg => {
+                siso::controller_hessenberg(a_c, b_reduced.as_ref(), &slots)?
+            }
+            _ => robust::knv0(
+                a_c,
+                b_reduced.as_ref(),
+                &slots,
+                options.max_sweeps,
+                options.max_condition,
+            )?,
+        }
+    };
+    // K_c = V_r K̂ in the original inputs, then K = [K_c 0] Tᵀ.
+    let k_c = &input_map * &part.gain;
+    let t = kalman.transform();
+    let gain = k_c * t.subcols(0, n_c).transpose();
+
+    let eigenvector_condition = if n_c == 0 {
+        1.0
+    } else {
+        let closed_c = a_c - b_c * (&gain * t.subcols(0, n_c));
+        eigenvector_condition(closed_c.as_ref())?
+    };
+    if !(eigenvector_condition <= options.max_condition) {
+        return Err(DesignError::IllConditioned {
+            what: "closed-loop eigenvector matrix",
+            condition: eigenvector_condition,
+            limit: options.max_condition,
+        });
+    }
+    let closed = a - b * &gain;
+    let mut target = assigned.clone();
+    target.extend_from_slice(&modes);
+    let (achieved, accuracy) = check_spectrum(closed.as_ref(), &target, options.tolerance)?;
+    let mut requested = assigned;
+    crate::dense::sort_eigenvalues(&mut requested);
+    Ok(Placement {
+        gain,
+        requested,
+        uncontrollable_modes: modes,
+        achieved,
+        accuracy,
+        eigenvector_condition,
+        controllability_condition: part.controllability_condition,
+        method,
+        sweeps: part.sweeps,
+    })
+}
+
+/// Recomputes the eigenvalues of a closed loop, compares them with the target, and refuses a
+/// miss beyond `tolerance`.
+fn check_spectrum(
+    closed: MatRef<'_, f64>,
+    target: &[Complex64],
+    tolerance: f64,
+) -> Result<(Vec<Complex64>, f64), DesignError> {
+    let achieved = eigenvalues(closed)?;
+    let accuracy = relative_spectrum_distance(&achieved, target);
+    if !(accuracy <= tolerance) {
+        return Err(DesignError::PlacementInaccurate {
+            accuracy,
+            tolerance,
+            achieved,
+        });
+    }
+    Ok((achieved, accuracy))
+}
+
+/// 2-norm condition number of the eigenvector matrix of `m`, columns scaled to unit length
+/// (infinite for a defective or numerically defective matrix).
+fn eigenvector_condition(m: MatRef<'_, f64>) -> Result<f64, DesignError> {
+    let evd = m.eigen().map_err(|_| DesignError::NoConvergence {
+        what: "eigenvalue decomposition",
+    })?;
+    let mut v = evd.U().to_owned();
+    for j in 0..v.ncols() {
+        let norm = v.col(j).norm_l2();
+        if norm > 0.0 {
+            for i in 0..v.nrows() {
+                v[(i, j)] /= norm;
+            }
+        }
+    }
+    complex_condition(v.as_ref())
+}
+
+/// 2-norm condition number σ_max / σ_min of a complex square matrix.
+pub(crate) fn complex_condition(m: MatRef<'_, Complex64>) -> Result<f64, DesignError> {
+    let s = m
+        .singular_values()
+        .map_err(|_| DesignError::NoConvergence {
+            what: "singular value decomposition",
+        })?;
+    let max = s.iter().copied().fold(0.0_f64, f64::max);
+    let min = s.iter().copied().fold(f64::INFINITY, f64::min);
+    if !(min > 0.0) {
+        return Ok(f64::INFINITY);
+    }
+    Ok(max / min)
+}

@@ -1,0 +1,137 @@
+//! Checks on a requested pole set: finiteness, complex-conjugate pairing, multiplicity against
+//! rank(B); and its arrangement into real poles and conjugate pairs for the methods.
+
+use num_complex::Complex64;
+
+use crate::DesignError;
+
+/// Relative distance within which the partner of a complex pole λ must lie from `conj(λ)`:
+/// `|μ − conj(λ)| ≤ CONJUGATE_TOLERANCE · max(1, |λ|)`. Poles computed by an eigenvalue
+/// routine are exact conjugates; the tolerance only absorbs rounding in user arithmetic. A
+/// pole is real when its imaginary part is exactly zero.
+pub const CONJUGATE_TOLERANCE: f64 = 1e-12;
+
+/// Relative distance within which two requested poles count as the same pole for the
+/// multiplicity check: `|λ − μ| ≤ MULTIPLICITY_TOLERANCE · max(1, |λ|, |μ|)`. Poles this close
+/// have eigenvectors that the closed loop cannot keep apart with fewer inputs than copies.
+pub const MULTIPLICITY_TOLERANCE: f64 = 1e-8;
+
+/// One entry of the pole set as the methods use it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Slot {
+    /// A real pole: one real eigenvector.
+    Real(f64),
+    /// A conjugate pair λ, conj(λ), stored by the member with `Im λ > 0`: one complex
+    /// eigenvector and its conjugate.
+    Pair(Complex64),
+}
+
+impl Slot {
+    /// Number of eigenvalues (1 or 2).
+    pub(crate) fn size(self) -> usize {
+        match self {
+            Slot::Real(_) => 1,
+            Slot::Pair(_) => 2,
+        }
+    }
+}
+
+/// Checks finiteness and conjugate pairing of a request.
+pub(crate) fn check_request(poles: &[Complex64]) -> Result<(), DesignError> {
+    for (index, &pole) in poles.iter().enumerate() {
+        if !(pole.re.is_finite() && pole.im.is_finite()) {
+            return Err(DesignError::NonFinitePole { index, pole });
+        }
+    }
+    pair_up(poles).map(|_| ())
+}
+
+/// Arranges a finite request into real poles and conjugate pairs, matching each pole with
+/// positive imaginary part to the nearest unused pole with negative imaginary part.
+pub(crate) fn pair_up(poles: &[Complex64]) -> Result<Vec<Slot>, DesignError> {
+    let mut slots = Vec::with_capacity(poles.len());
+    let negatives: Vec<Complex64> = poles.iter().copied().filter(|p| p.im < 0.0).collect();
+    let mut used = vec![false; negatives.len()];
+    for &p in poles {
+        if p.im == 0.0 {
+            slots.push(Slot::Real(p.re));
+        } else if p.im > 0.0 {
+            let limit = CONJUGATE_TOLERANCE * p.norm().max(1.0);
+            let best = negatives
+                .iter()
+                .enumerate()
+                .filter(|(k, _)| !used[*k])
+                .map(|(k, q)| (k, (q - p.conj()).norm()))
+                .filter(|&(_, d)| d <= limit)
+                .min_by(|x, y| x.1.total_cmp(&y.1));
+            match best {
+                Some((k, _)) => {
+                    used[k] = true;
+                    slots.push(Slot::Pair(p));
+                }
+                None => return Err(DesignError::MissingConjugate { pole: p }),
+            }
+        }
+    }
+    if let Some(k) = used.iter().position(|u| !u) {
+        return Err(DesignError::MissingConjugate { pole: negatives[k] });
+    }
+    Ok(slots)
+}
+
+/// Refuses a pole requested more than `rank_b` times (within [`MULTIPLICITY_TOLERANCE`]).
+pub(crate) fn check_multiplicity(poles: &[Complex64], rank_b: usize) -> Result<(), DesignError> {
+    for &p in poles {
+        let multiplicity = poles
+            .iter()
+            .filter(|q| {
+                (p - **q).norm() <= MULTIPLICITY_TOLERANCE * p.norm().max(q.norm()).max(1.0)
+            })
+            .count();
+        if multiplicity > rank_b {
+            return Err(DesignError::PoleMultiplicity {
+                pole: p,
+                multiplicity,
+                rank_b,
+            });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn c(re: f64, im: f64) -> Complex64 {
+        Complex64::new(re, im)
+    }
+
+    #[test]
+    fn pairs_conjugates_in_any_order() {
+        let s = pair_up(&[c(-1.0, -2.0), c(-3.0, 0.0), c(-1.0, 2.0)]).unwrap();
+        assert_eq!(s, vec![Slot::Real(-3.0), Slot::Pair(c(-1.0, 2.0))]);
+    }
+
+    #[test]
+    fn unmatched_negative_member_is_named() {
+        assert!(matches!(
+            pair_up(&[c(-1.0, 2.0), c(-1.0, -2.0), c(-5.0, -1.0)]),
+            Err(DesignError::MissingConjugate { pole }) if pole == c(-5.0, -1.0)
+        ));
+    }
+
+    #[test]
+    fn multiplicity_counts_clustered_poles() {
+        let p = [c(-1.0, 0.0), c(-1.0 - 1e-12, 0.0), c(-2.0, 0.0)];
+        assert!(check_multiplicity(&p, 2).is_ok());
+        assert!(matches!(
+            check_multiplicity(&p, 1),
+            Err(DesignError::PoleMultiplicity {
+                multiplicity: 2,
+                rank_b: 1,
+                ..
+            })
+        ));
+    }
+}

@@ -1,0 +1,236 @@
+//! Robust multi-input pole placement: method 0 of J. Kautsky, N. K. Nichols and P. Van Dooren,
+//! "Robust pole assignment in linear state feedback", Int. J. Control 41 (1985).
+//!
+//! With the QR factorisation `B = [U₀ U₁] [Z; 0]`, a vector x can be an eigenvector of
+//! `A − B K` for λ exactly when `U₁ᵀ (A − λ I) x = 0`: x lies in the admissible subspace
+//! `S_λ = ker U₁ᵀ (A − λ I)` of dimension rank(B). Method 0 sweeps over the eigenvectors and
+//! replaces each `x_j` by the unit vector of `S_{λ_j}` closest to the normal of the span of
+//! the others, which never decreases `|det X|` for unit columns and drives X towards a well
+//! conditioned eigenvector matrix. A repeated pole (up to rank(B) copies) takes independent
+//! vectors of the same subspace.
+//!
+//! Complex pairs are handled in complex arithmetic with conjugate symmetry enforced: the pair
+//! λ, conj(λ) has the columns x, conj(x), and only x is updated. A real pole keeps a real
+//! eigenvector (the real unit vector of S_λ with the largest component along the normal).
+//! The gain follows from the real form `X_r = [… Re x, Im x …]`, `Λ_r` with 2×2 blocks
+//! `[[a, b], [−b, a]]` for `λ = a + i b`: `K = Z⁻¹ U₀ᵀ (A − X_r Λ_r X_r⁻¹)`.
+
+use faer::linalg::solvers::Solve;
+use faer::{Col, Mat, MatRef};
+use num_complex::Complex64;
+
+use super::poles::{MULTIPLICITY_TOLERANCE, Slot};
+use super::{PartialGain, complex_condition};
+use crate::DesignError;
+
+/// Relative decrease of cond(X) over one sweep below which the sweeps stop.
+const SWEEP_IMPROVEMENT: f64 = 1e-3;
+
+/// Kautsky–Nichols–Van Dooren method 0 for (A, B), B of full column rank.
+pub(super) fn knv0(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    slots: &[Slot],
+    max_sweeps: usize,
+    max_condition: f64,
+) -> Result<PartialGain, DesignError> {
+    let n = a.nrows();
+    let r = b.ncols();
+    let qr = b.qr();
+    let q = qr.compute_Q();
+    let z = qr.thin_R().to_owned();
+    let u0 = q.subcols(0, r);
+    let u1 = q.subcols(r, n - r);
+    let at_u1 = a.transpose() * u1;
+
+    // Admissible subspaces and the column of X each slot starts at.
+    let mut subspaces = Vec::with_capacity(slots.len());
+    let mut columns = Vec::with_capacity(slots.len());
+    let mut x = Mat::<Complex64>::zeros(n, n);
+    let mut col = 0usize;
+    for (i, &slot) in slots.iter().enumerate() {
+        let lambda = slot_value(slot);
+        let s = admissible_subspace(at_u1.as_ref(), u1, lambda, n);
+        // Copies of a repeated pole start from different basis vectors of the same subspace.
+        let copies = slots[..i]
+            .iter()
+            .filter(|&&o| {
+                let mu = slot_value(o);
+                (mu - lambda).norm()
+                    <= MULTIPLICITY_TOLERANCE * lambda.norm().max(mu.norm()).max(1.0)
+            })
+            .count();
+        let start = s.col(copies % s.ncols()).to_owned();
+        for k in 0..n {
+            x[(k, col)] = start[k];
+            if slot.size() == 2 {
+                x[(k, col + 1)] = start[k].conj();
+            }
+        }
+        subspaces.push(s);
+        columns.push(col);
+        col += slot.size();
+    }
+
+    let mut best_condition = complex_condition(x.as_ref())?;
+    let mut best = x.clone();
+    let mut sweeps = 0;
+    if n > 1 {
+        for sweep in 1..=max_sweeps {
+            for (i, &slot) in slots.iter().enumerate() {
+                update_column(&mut x, &subspaces[i], columns[i], slot);
+            }
+            sweeps = sweep;
+            let condition = complex_condition(x.as_ref())?;
+            let improvement = if condition < best_condition {
+                let gain = (best_condition - condition) / best_condition;
+                best_condition = condition;
+                best.copy_from(&x);
+                gain
+            } else {
+                0.0
+            };
+            if !best_condition.is_finite() {
+                continue;
+            }
+            if improvement < SWEEP_IMPROVEMENT {
+                break;
+            }
+        }
+    }
+    if !(best_condition <= max_condition) {
+        return Err(DesignError::IllConditioned {
+            what: "eigenvector matrix of the robust method",
+            condition: best_condition,
+            limit: max_condition,
+        });
+    }
+
+    // Real form X_r, Λ_r and M = X_r Λ_r X_r⁻¹ (from X_rᵀ Mᵀ = (X_r Λ_r)ᵀ).
+    let mut x_r = Mat::<f64>::zeros(n, n);
+    let mut lambda_r = Mat::<f64>::zeros(n, n);
+    for (i, &slot) in slots.iter().enumerate() {
+        let c = columns[i];
+        match slot {
+            Slot::Real(l) => {
+                for k in 0..n {
+                    x_r[(k, c)] = best[(k, c)].re;
+                }
+                lambda_r[(c, c)] = l;
+            }
+            Slot::Pair(l) => {
+                for k in 0..n {
+                    x_r[(k, c)] = best[(k, c)].re;
+                    x_r[(k, c + 1)] = best[(k, c)].im;
+                }
+                lambda_r[(c, c)] = l.re;
+                lambda_r[(c, c + 1)] = l.im;
+                lambda_r[(c + 1, c)] = -l.im;
+                lambda_r[(c + 1, c + 1)] = l.re;
+            }
+        }
+    }
+    let rhs = (&x_r * &lambda_r).transpose().to_owned();
+    let m_t = x_r.partial_piv_lu().solve_transpose(&rhs);
+    let residual = a - m_t.transpose();
+    let k = z.partial_piv_lu().solve(u0.transpose() * &residual);
+    if (0..k.ncols()).any(|j| (0..k.nrows()).any(|i| !k[(i, j)].is_finite())) {
+        return Err(DesignError::IllConditioned {
+            what: "eigenvector matrix of the robust method",
+            condition: f64::INFINITY,
+            limit: max_condition,
+        });
+    }
+    Ok(PartialGain {
+        gain: k,
+        controllability_condition: None,
+        sweeps,
+    })
+}
+
+fn slot_value(slot: Slot) -> Complex64 {
+    match slot {
+        Slot::Real(l) => Complex64::new(l, 0.0),
+        Slot::Pair(l) => l,
+    }
+}
+
+/// Orthonormal basis of `ker U₁ᵀ (A − λ I)`: the trailing columns of the full Q factor of
+/// `(A − λ I)ᴴ U₁ = Aᵀ U₁ − conj(λ) U₁`, whose leading columns span its range.
+fn admissible_subspace(
+    at_u1: MatRef<'_, f64>,
+    u1: MatRef<'_, f64>,
+    lambda: Complex64,
+    n: usize,
+) -> Mat<Complex64> {
+    let k = u1.ncols();
+    if k == 0 {
+        return Mat::from_fn(n, n, |i, j| {
+            Complex64::new(if i == j { 1.0 } else { 0.0 }, 0.0)
+        });
+    }
+    if lambda.im == 0.0 {
+        let m = Mat::<f64>::from_fn(n, k, |i, j| at_u1[(i, j)] - lambda.re * u1[(i, j)]);
+        let q = m.qr().compute_Q();
+        return Mat::from_fn(n, n - k, |i, j| Complex64::new(q[(i, k + j)], 0.0));
+    }
+    let lc = lambda.conj();
+    let m = Mat::<Complex64>::from_fn(n, k, |i, j| {
+        Complex64::new(at_u1[(i, j)], 0.0) - lc * u1[(i, j)]
+    });
+    let q = m.qr().compute_Q();
+    q.subcols(k, n - k).to_owned()
+}
+
+/// One KNV step on the column `c` (and its conjugate partner for a pair).
+fn update_column(x: &mut Mat<Complex64>, s: &Mat<Complex64>, c: usize, slot: Slot) {
+    let n = x.nrows();
+    let width = slot.size();
+    // The others: every column but c (the partner of a pair stays, so x moves away from it).
+    let others = Mat::<Complex64>::from_fn(n, n - 1, |i, j| x[(i, if j < c { j } else { j + 1 })]);
+    let q = others.qr().compute_Q();
+    let y = q.col(n - 1);
+    let w = s.adjoint() * y;
+    let candidate: Col<Complex64> = match slot {
+        Slot::Pair(_) => s * &w,
+        Slot::Real(_) => {
+            let d = w.nrows();
+            let (mut p, mut q12, mut s22) = (0.0, 0.0, 0.0);
+            for i in 0..d {
+                let (wr, wi) = (w[i].re, w[i].im);
+                p += wr * wr;
+                q12 += wr * wi;
+                s22 += wi * wi;
+            }
+            // Top eigenvector (α, β) of [[p, q], [q, s]]: the real direction of span(Re w, Im w)
+            // with the largest |wᴴ v|.
+            let top = 0.5 * (p + s22) + (0.25 * (p - s22).powi(2) + q12 * q12).sqrt();
+            let (alpha, beta) = if q12.abs() <= f64::MIN_POSITIVE {
+                if p >= s22 { (1.0, 0.0) } else { (0.0, 1.0) }
+            } else if (top - s22).abs() >= (top - p).abs() {
+                (top - s22, q12)
+            } else {
+                (q12, top - p)
+            };
+            let v = Col::<Complex64>::from_fn(d, |i| {
+                Complex64::new(alpha * w[i].re + beta * w[i].im, 0.0)
+            });
+            let mut xr = s * &v;
+            for i in 0..n {
+                xr[i].im = 0.0;
+            }
+            xr
+        }
+    };
+    let norm = candidate.norm_l2();
+    if !(norm > 1e-12) {
+        return;
+    }
+    for i in 0..n {
+        let v = candidate[i] / norm;
+        x[(i, c)] = v;
+        if width == 2 {
+            x[(i, c + 1)] = v.conj();
+        }
+    }
+}
