@@ -3,7 +3,10 @@
 //! - [`StateSpace`]: a validated LTI model.
 //! - [`controllability`]: staircase (Kalman) decomposition, controllability-matrix rank, PBH
 //!   tests, and their observability duals.
+//! - [`placement`]: pole placement by state feedback (single-input, robust multi-input, partially
+//!   controllable pairs) and observer gains by duality.
 //! - [`regular_form`]: the Utkin–Young regular form `MB = [0; B2]` (QR-based or user-given M).
+//! - [`switching_surface`]: switching-surface design by regular-form pole assignment.
 //! - [`sliding`]: equivalent-control dynamics and sliding eigenvalues of any switching matrix C.
 //! - [`model_following`]: Erzberger's perfect model-following conditions with residuals.
 //! - [`zeros`]: invariant zeros (Rosenbrock pencil, and the zero dynamics as a cross-check).
@@ -26,6 +29,7 @@ pub mod controllability;
 pub mod dense;
 mod error;
 pub mod model_following;
+pub mod placement;
 pub mod regular_form;
 pub mod sliding;
 mod state_space;
