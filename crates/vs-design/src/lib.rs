@@ -33,6 +33,7 @@ pub mod placement;
 pub mod regular_form;
 pub mod sliding;
 mod state_space;
+pub mod switching_surface;
 pub mod zeros;
 
 pub use error::DesignError;
