@@ -16,6 +16,25 @@ pub enum PlantError {
         /// What it must satisfy.
         requirement: &'static str,
     },
+    /// An output selection names no output at all.
+    #[error("the output selection is empty: name at least one output")]
+    EmptyOutputSelection,
+    /// An output selection names the same output twice, which makes C rank-deficient.
+    #[error("output {output} is selected twice (positions {first} and {second})")]
+    RepeatedOutput {
+        /// The output named twice.
+        output: &'static str,
+        /// Its first position in the selection.
+        first: usize,
+        /// Its second position in the selection.
+        second: usize,
+    },
+    /// Options of a model builder that cannot be combined.
+    #[error("inconsistent options: {reason}")]
+    InconsistentOptions {
+        /// Which combination is refused and why.
+        reason: &'static str,
+    },
     /// An error of the design layer (dimensions, non-finite matrices, …).
     #[error(transparent)]
     Design(#[from] DesignError),

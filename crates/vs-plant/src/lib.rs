@@ -6,5 +6,6 @@
 
 pub mod block;
 mod error;
+pub mod models;
 
 pub use error::PlantError;
