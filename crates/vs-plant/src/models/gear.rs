@@ -229,9 +229,9 @@ impl GearParams {
         let flux = v.motor_constant * i_f;
         let i_a = (v.motor_viscous_friction * w_m + tau_s / v.gear_ratio) / flux;
         let v_a = v.armature_resistance * i_a + flux * w_m;
+        finite("twist", twist)?;
         finite("armature_current", i_a)?;
         finite("armature_voltage", v_a)?;
-        finite("twist", twist)?;
         Ok(GearEquilibrium {
             state: SVector::<f64, 5>::new(w_l, w_m, i_a, i_f, twist),
             inputs: SVector::<f64, 3>::new(v_a, v_f, tau_l),
@@ -359,6 +359,46 @@ mod tests {
         // k_s and the inertias, sit at ±200j rad/s.
         let omega2 = g.shaft_stiffness * (1.0 / (n2 * g.motor_inertia) + 1.0 / g.load_inertia);
         assert!((omega2.sqrt() - 200.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn equilibrium_arguments_are_checked() {
+        let p = GearParams::paper_a();
+        let bad = |r: Result<GearEquilibrium, PlantError>, expected: &str| match r {
+            Err(PlantError::InvalidParameter { name, .. }) => assert_eq!(name, expected),
+            other => panic!("{expected}: {other:?}"),
+        };
+        bad(
+            p.equilibrium_at_motor_speed(f64::NAN, 1.0, 0.0),
+            "motor_speed",
+        );
+        bad(
+            p.equilibrium_at_motor_speed(1.0, f64::INFINITY, 0.0),
+            "field_voltage",
+        );
+        bad(
+            p.equilibrium_at_motor_speed(1.0, 1.0, f64::NAN),
+            "load_torque",
+        );
+        bad(p.equilibrium_at_motor_speed(1.0, 0.0, 0.0), "field_voltage");
+        bad(
+            p.equilibrium_at_motor_speed(1.0, 1e-320, 1.0),
+            "armature_current",
+        );
+        // i_a ≈ 11 ω_m stays finite, v_a ≈ 13 ω_m overflows.
+        bad(
+            p.equilibrium_at_motor_speed(f64::MAX / 12.0, 1.0, 0.0),
+            "armature_voltage",
+        );
+        // The shaft torque f_l ω_l + F_c + τ_L overflows.
+        bad(p.equilibrium_at_motor_speed(1e300, 1.0, f64::MAX), "twist");
+        // Zero shaft torque sits in the middle of the gap.
+        let mut v = p.values();
+        v.load_viscous_friction = 0.0;
+        v.load_coulomb_friction = 0.0;
+        let free = GearParams::new(v).unwrap();
+        let eq = free.equilibrium_at_motor_speed(50.0, 100.0, 0.0).unwrap();
+        assert_eq!(eq.state[4], 0.0);
     }
 
     #[test]

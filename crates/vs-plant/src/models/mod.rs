@@ -9,6 +9,20 @@
 //!   reference model, and the reconstruction of physical parameters from the print;
 //! - [`gear`]: a truth model of the motor and a two-inertia gear with a real backlash gap;
 //! - [`b747`]: the Boeing 747 lateral dynamics of paper B's simulation.
+//!
+//! ```
+//! use vs_plant::models::{DcMotor, MotorControl};
+//! use vs_plant::models::linearisation::compare_with_printed_ap;
+//! use vs_plant::models::paper_a::paper_a_reconstruction;
+//!
+//! // Paper A's motor, reconstructed from the printed matrices, linearised at its loaded
+//! // operating point: the Jacobian differs from the printed A_p in four entries only.
+//! let r = paper_a_reconstruction();
+//! let form = DcMotor::new(r.params).linearise(&r.operating_point, MotorControl::Armature);
+//! let differing = compare_with_printed_ap(&form.a, 1e-12)?;
+//! assert_eq!(differing.len(), 4);
+//! # Ok::<(), vs_plant::PlantError>(())
+//! ```
 
 pub mod b747;
 pub mod dc_motor;
