@@ -4,6 +4,7 @@
 //! - [`controllability`]: staircase (Kalman) decomposition, controllability-matrix rank, PBH
 //!   tests, and their observability duals.
 //! - [`dense`]: matrix construction, validation, eigenvalues and the faer ↔ nalgebra boundary.
+//! - [`expm`]: the matrix exponential and the exact zero-order-hold discretisation.
 //!
 //! Every fallible function returns [`DesignError`].
 //!
@@ -21,6 +22,7 @@
 pub mod controllability;
 pub mod dense;
 mod error;
+pub mod expm;
 mod state_space;
 
 pub use error::DesignError;

@@ -1,0 +1,454 @@
+//! The matrix exponential and the exact zero-order-hold discretisation of an LTI model.
+//!
+//! [`matrix_exponential`] is the scaling-and-squaring method with diagonal Padé approximants
+//! of Higham (2005), "The scaling and squaring method for the matrix exponential revisited",
+//! SIAM J. Matrix Anal. Appl. 26(4): the degree m ∈ {3, 5, 7, 9, 13} is the smallest whose
+//! bound θ_m covers ‖A‖₁; beyond θ₁₃ the matrix is scaled by 2⁻ˢ, the degree-13 approximant
+//! r₁₃ = (V − U)⁻¹ (V + U) is evaluated, and the result squared s times.
+//!
+//! [`zoh_discretise`] turns `ẋ = A x + B u` with u held constant over a step h into
+//! `x⁺ = Φ x + Γ u`, with `Φ = e^{Ah}` and `Γ = ∫₀ʰ e^{Aτ} dτ B`, both read off Van Loan's
+//! block exponential `exp([[A, B], [0, 0]] h) = [[Φ, Γ], [0, I]]`. This is the exact
+//! discretisation used by the simulator for the linear plants and reference models of both
+//! papers (paper A: `ẋp = Ap xp + Bp u + D F`, `ẋm = Am xm + Bm r`; paper B: `ẋ = A x + B u`).
+
+use faer::linalg::solvers::Solve;
+use faer::{Mat, MatRef};
+
+use crate::DesignError;
+use crate::dense::{check_finite, check_shape, check_square};
+
+/// Coefficients b₀ … b₁₃ of the degree-13 Padé approximant (Higham 2005, table 10.4 of
+/// "Functions of Matrices").
+const PADE_13: [f64; 14] = [
+    64_764_752_532_480_000.0,
+    32_382_376_266_240_000.0,
+    7_771_770_303_897_600.0,
+    1_187_353_796_428_800.0,
+    129_060_195_264_000.0,
+    10_559_470_521_600.0,
+    670_442_572_800.0,
+    33_522_128_640.0,
+    1_323_241_920.0,
+    40_840_800.0,
+    960_960.0,
+    16_380.0,
+    182.0,
+    1.0,
+];
+
+/// The lower-degree approximants with their bounds θ_m on ‖A‖₁ (Higham 2005, table 2.3):
+/// below θ_m the backward error of r_m is at most the unit roundoff 2⁻⁵³.
+const PADE_LOW: [(f64, &[f64]); 4] = [
+    (1.495_585_217_958_292e-2, &[120.0, 60.0, 12.0, 1.0]),
+    (
+        2.539_398_330_063_23e-1,
+        &[30_240.0, 15_120.0, 3_360.0, 420.0, 30.0, 1.0],
+    ),
+    (
+        9.504_178_996_162_932e-1,
+        &[
+            17_297_280.0,
+            8_648_640.0,
+            1_995_840.0,
+            277_200.0,
+            25_200.0,
+            1_512.0,
+            56.0,
+            1.0,
+        ],
+    ),
+    (
+        2.097_847_961_257_068,
+        &[
+            17_643_225_600.0,
+            8_821_612_800.0,
+            2_075_673_600.0,
+            302_702_400.0,
+            30_270_240.0,
+            2_162_160.0,
+            110_880.0,
+            3_960.0,
+            90.0,
+            1.0,
+        ],
+    ),
+];
+
+/// The bound θ₁₃ on ‖2⁻ˢ A‖₁ for the degree-13 approximant.
+const THETA_13: f64 = 5.371_920_351_148_152;
+
+/// The largest number of squarings accepted; ‖A‖₁ would have to exceed θ₁₃ · 2¹⁰⁰⁰ to need
+/// more, far beyond where e^A is representable.
+const MAX_SQUARINGS: i32 = 1000;
+
+/// The matrix exponential `e^A` of a real square matrix.
+///
+/// ```
+/// use vs_design::{dense::from_rows, expm::matrix_exponential};
+/// // A nilpotent matrix: e^A = I + A.
+/// let a = from_rows("A", &[&[0.0, 2.0], &[0.0, 0.0]])?;
+/// let e = matrix_exponential(a.as_ref())?;
+/// assert!((e[(0, 1)] - 2.0).abs() < 1e-15 && (e[(0, 0)] - 1.0).abs() < 1e-15);
+/// # Ok::<(), vs_design::DesignError>(())
+/// ```
+///
+/// # Errors
+/// [`DesignError::NotSquare`] or [`DesignError::NonFinite`] for bad input;
+/// [`DesignError::NonFinite`] with `what = "matrix exponential"` when the result overflows.
+pub fn matrix_exponential(a: MatRef<'_, f64>) -> Result<Mat<f64>, DesignError> {
+    let n = check_square("A", a)?;
+    check_finite("A", a)?;
+    if n == 0 {
+        return Ok(Mat::zeros(0, 0));
+    }
+    let norm = one_norm(a);
+    for &(theta, coefficients) in &PADE_LOW {
+        if norm <= theta {
+            let result = pade_low(a, coefficients)?;
+            check_finite("matrix exponential", result.as_ref())?;
+            return Ok(result);
+        }
+    }
+    let squarings = if norm > THETA_13 {
+        ((norm / THETA_13).log2().ceil() as i32).clamp(0, MAX_SQUARINGS)
+    } else {
+        0
+    };
+    let scale = 2.0_f64.powi(-squarings);
+    let scaled = Mat::from_fn(n, n, |i, j| a[(i, j)] * scale);
+    let mut result = pade_13(scaled.as_ref())?;
+    for _ in 0..squarings {
+        result = &result * &result;
+    }
+    check_finite("matrix exponential", result.as_ref())?;
+    Ok(result)
+}
+
+/// The exact zero-order-hold discretisation `(Φ, Γ)` of `ẋ = A x + B u` over a step `h`:
+/// `Φ = e^{Ah}`, `Γ = ∫₀ʰ e^{Aτ} dτ B`, from Van Loan's block exponential.
+///
+/// ```
+/// use vs_design::{dense::from_rows, expm::zoh_discretise};
+/// // The double integrator: Φ = [[1, h], [0, 1]], Γ = [h²/2, h].
+/// let a = from_rows("A", &[&[0.0, 1.0], &[0.0, 0.0]])?;
+/// let b = from_rows("B", &[&[0.0], &[1.0]])?;
+/// let (phi, gamma) = zoh_discretise(a.as_ref(), b.as_ref(), 0.1)?;
+/// assert!((phi[(0, 1)] - 0.1).abs() < 1e-15);
+/// assert!((gamma[(0, 0)] - 0.005).abs() < 1e-15 && (gamma[(1, 0)] - 0.1).abs() < 1e-15);
+/// # Ok::<(), vs_design::DesignError>(())
+/// ```
+///
+/// # Errors
+/// [`DesignError::NotSquare`], [`DesignError::DimensionMismatch`] (B must have as many rows
+/// as A) or [`DesignError::NonFinite`] for bad matrices; [`DesignError::InvalidOption`] with
+/// `name = "h"` when the step is not finite and positive; the errors of
+/// [`matrix_exponential`].
+pub fn zoh_discretise(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    h: f64,
+) -> Result<(Mat<f64>, Mat<f64>), DesignError> {
+    let n = check_square("A", a)?;
+    let m = b.ncols();
+    check_shape("B", b, n, m)?;
+    check_finite("A", a)?;
+    check_finite("B", b)?;
+    if !(h.is_finite() && h > 0.0) {
+        return Err(DesignError::InvalidOption {
+            name: "h",
+            requirement: "finite and positive",
+            value: h,
+        });
+    }
+    let block = Mat::from_fn(n + m, n + m, |i, j| match (i < n, j < n) {
+        (true, true) => a[(i, j)] * h,
+        (true, false) => b[(i, j - n)] * h,
+        _ => 0.0,
+    });
+    let e = matrix_exponential(block.as_ref())?;
+    let phi = e.as_ref().submatrix(0, 0, n, n).to_owned();
+    let gamma = e.as_ref().submatrix(0, n, n, m).to_owned();
+    Ok((phi, gamma))
+}
+
+/// The induced 1-norm (largest absolute column sum).
+fn one_norm(a: MatRef<'_, f64>) -> f64 {
+    (0..a.ncols())
+        .map(|j| (0..a.nrows()).map(|i| a[(i, j)].abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// `Σ cₖ Mₖ` for matrices of equal shape.
+fn combination(n: usize, terms: &[(f64, MatRef<'_, f64>)]) -> Mat<f64> {
+    Mat::from_fn(n, n, |i, j| terms.iter().map(|(c, m)| c * m[(i, j)]).sum())
+}
+
+/// Solves `(V − U) R = (V + U)` for the Padé approximant R.
+fn pade_quotient(u: &Mat<f64>, v: &Mat<f64>) -> Result<Mat<f64>, DesignError> {
+    let n = u.nrows();
+    let q = combination(n, &[(1.0, v.as_ref()), (-1.0, u.as_ref())]);
+    let p = combination(n, &[(1.0, v.as_ref()), (1.0, u.as_ref())]);
+    let r = q.partial_piv_lu().solve(&p);
+    check_finite("matrix exponential", r.as_ref())?;
+    Ok(r)
+}
+
+/// The Padé approximant of degree 3, 5, 7 or 9 (`coefficients.len() = m + 1`), from the even
+/// powers of A: `U = A Σ_{k odd} b_k A^{k−1}`, `V = Σ_{k even} b_k A^k`.
+fn pade_low(a: MatRef<'_, f64>, coefficients: &[f64]) -> Result<Mat<f64>, DesignError> {
+    let n = a.nrows();
+    let a2 = a * a;
+    let mut power = Mat::<f64>::identity(n, n);
+    let mut odd = Mat::<f64>::zeros(n, n);
+    let mut v = Mat::<f64>::zeros(n, n);
+    for pair in coefficients.chunks(2) {
+        v = combination(n, &[(1.0, v.as_ref()), (pair[0], power.as_ref())]);
+        if let Some(&b_odd) = pair.get(1) {
+            odd = combination(n, &[(1.0, odd.as_ref()), (b_odd, power.as_ref())]);
+        }
+        power = &power * &a2;
+    }
+    let u = a * &odd;
+    pade_quotient(&u, &v)
+}
+
+/// The degree-13 Padé approximant, with six matrix products (Higham 2005, eq. (2.7)).
+fn pade_13(a: MatRef<'_, f64>) -> Result<Mat<f64>, DesignError> {
+    let n = a.nrows();
+    let b = &PADE_13;
+    let id = Mat::<f64>::identity(n, n);
+    let a2 = a * a;
+    let a4 = &a2 * &a2;
+    let a6 = &a4 * &a2;
+    let u_inner = combination(
+        n,
+        &[
+            (b[13], a6.as_ref()),
+            (b[11], a4.as_ref()),
+            (b[9], a2.as_ref()),
+        ],
+    );
+    let u_outer = &a6 * &u_inner;
+    let u_sum = combination(
+        n,
+        &[
+            (1.0, u_outer.as_ref()),
+            (b[7], a6.as_ref()),
+            (b[5], a4.as_ref()),
+            (b[3], a2.as_ref()),
+            (b[1], id.as_ref()),
+        ],
+    );
+    let u = a * &u_sum;
+    let v_inner = combination(
+        n,
+        &[
+            (b[12], a6.as_ref()),
+            (b[10], a4.as_ref()),
+            (b[8], a2.as_ref()),
+        ],
+    );
+    let v_outer = &a6 * &v_inner;
+    let v = combination(
+        n,
+        &[
+            (1.0, v_outer.as_ref()),
+            (b[6], a6.as_ref()),
+            (b[4], a4.as_ref()),
+            (b[2], a2.as_ref()),
+            (b[0], id.as_ref()),
+        ],
+    );
+    pade_quotient(&u, &v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dense::from_rows;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn mat(rows: &[&[f64]]) -> Mat<f64> {
+        from_rows("test", rows).unwrap()
+    }
+
+    fn max_abs_diff(x: MatRef<'_, f64>, y: MatRef<'_, f64>) -> f64 {
+        let mut worst = 0.0_f64;
+        for j in 0..x.ncols() {
+            for i in 0..x.nrows() {
+                worst = worst.max((x[(i, j)] - y[(i, j)]).abs());
+            }
+        }
+        worst
+    }
+
+    /// Σ_{k ≤ 40} A^k / k!, accurate to rounding for ‖A‖ ≤ 1.
+    fn taylor(a: MatRef<'_, f64>) -> Mat<f64> {
+        let n = a.nrows();
+        let mut term = Mat::<f64>::identity(n, n);
+        let mut sum = term.clone();
+        for k in 1..=40 {
+            let next = &term * a;
+            term = Mat::from_fn(n, n, |i, j| next[(i, j)] / k as f64);
+            sum = &sum + &term;
+        }
+        sum
+    }
+
+    fn random_matrix(rng: &mut ChaCha8Rng, n: usize, scale: f64) -> Mat<f64> {
+        Mat::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0) * scale)
+    }
+
+    #[test]
+    fn agrees_with_taylor_series_at_small_norm() {
+        // Each norm band selects a different Padé degree (3, 5, 7, 9, 13 unscaled); the
+        // Taylor series to order 40 is exact to rounding there, so 1e-14 relative to ‖e^A‖
+        // (of order 1) allows a few ulps per entry for n = 5.
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        for &scale in &[1e-3, 0.04, 0.15, 0.35, 0.9] {
+            for _ in 0..5 {
+                let a = random_matrix(&mut rng, 5, scale);
+                let exact = taylor(a.as_ref());
+                let e = matrix_exponential(a.as_ref()).unwrap();
+                let err = max_abs_diff(e.as_ref(), exact.as_ref());
+                assert!(err < 1e-14, "scale {scale}: error {err:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn closed_forms_of_rotation_diagonal_and_jordan_block() {
+        // Rotation generator: e^{[[0, w], [−w, 0]] t} = [[cos wt, sin wt], [−sin wt, cos wt]].
+        // At wt = 50 the method squares 4 times; each squaring doubles the error of order
+        // 1e-16, so 1e-13 is a safe bound.
+        for &wt in &[0.3, 2.0, 50.0] {
+            let e = matrix_exponential(mat(&[&[0.0, wt], &[-wt, 0.0]]).as_ref()).unwrap();
+            let exact = mat(&[&[wt.cos(), wt.sin()], &[-wt.sin(), wt.cos()]]);
+            assert!(max_abs_diff(e.as_ref(), exact.as_ref()) < 1e-13, "wt {wt}");
+        }
+        // Diagonal: entrywise exponentials, compared relatively.
+        let e = matrix_exponential(mat(&[&[-30.0, 0.0], &[0.0, 4.0]]).as_ref()).unwrap();
+        assert!((e[(0, 0)] / (-30.0_f64).exp() - 1.0).abs() < 1e-12);
+        assert!((e[(1, 1)] / 4.0_f64.exp() - 1.0).abs() < 1e-13);
+        assert!(e[(0, 1)].abs() < 1e-30 && e[(1, 0)].abs() < 1e-30);
+        // Jordan block: e^{[[λ, 1], [0, λ]] t} = e^{λt} [[1, t], [0, 1]].
+        let (lambda, t) = (-2.0_f64, 3.0_f64);
+        let e = matrix_exponential(mat(&[&[lambda * t, t], &[0.0, lambda * t]]).as_ref()).unwrap();
+        let g = (lambda * t).exp();
+        let exact = mat(&[&[g, g * t], &[0.0, g]]);
+        assert!(max_abs_diff(e.as_ref(), exact.as_ref()) < 1e-15);
+    }
+
+    #[test]
+    fn exponential_of_minus_a_is_the_inverse() {
+        // e^A e^{−A} = I for random matrices of norm up to 8 (so scaling is exercised);
+        // the product's error grows with ‖e^A‖ ‖e^{−A}‖, bounded here by 1e-10.
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for _ in 0..10 {
+            let a = random_matrix(&mut rng, 4, 2.0);
+            let minus = Mat::from_fn(4, 4, |i, j| -a[(i, j)]);
+            let p = &matrix_exponential(a.as_ref()).unwrap()
+                * &matrix_exponential(minus.as_ref()).unwrap();
+            let id = Mat::<f64>::identity(4, 4);
+            assert!(max_abs_diff(p.as_ref(), id.as_ref()) < 1e-10);
+        }
+    }
+
+    /// RK4 on `ẋ = A x + B u` with u = eⱼ held, from x(0), over `steps` steps of h/steps.
+    fn rk4(a: MatRef<'_, f64>, forcing: &[f64], x0: &[f64], h: f64, steps: usize) -> Vec<f64> {
+        let n = a.nrows();
+        let f = |x: &[f64]| -> Vec<f64> {
+            (0..n)
+                .map(|i| (0..n).map(|j| a[(i, j)] * x[j]).sum::<f64>() + forcing[i])
+                .collect()
+        };
+        let dt = h / steps as f64;
+        let mut x = x0.to_vec();
+        for _ in 0..steps {
+            let k1 = f(&x);
+            let x2: Vec<f64> = (0..n).map(|i| x[i] + 0.5 * dt * k1[i]).collect();
+            let k2 = f(&x2);
+            let x3: Vec<f64> = (0..n).map(|i| x[i] + 0.5 * dt * k2[i]).collect();
+            let k3 = f(&x3);
+            let x4: Vec<f64> = (0..n).map(|i| x[i] + dt * k3[i]).collect();
+            let k4 = f(&x4);
+            for i in 0..n {
+                x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+        }
+        x
+    }
+
+    #[test]
+    fn zoh_matches_rk4_at_tiny_step() {
+        // A lightly damped oscillator plus a fast real mode, two inputs, step h = 0.2.
+        // RK4 with 2000 sub-steps has a global error of order (1e-4)⁴ · ‖A‖⁵ ≈ 1e-13.
+        let a = mat(&[&[0.0, 1.0, 0.0], &[-4.0, -0.4, 1.0], &[0.0, 0.0, -10.0]]);
+        let b = mat(&[&[0.0, 1.0], &[1.0, 0.0], &[0.5, 2.0]]);
+        let h = 0.2;
+        let (phi, gamma) = zoh_discretise(a.as_ref(), b.as_ref(), h).unwrap();
+        for j in 0..3 {
+            let mut e = [0.0; 3];
+            e[j] = 1.0;
+            let col = rk4(a.as_ref(), &[0.0; 3], &e, h, 2000);
+            for i in 0..3 {
+                assert!((phi[(i, j)] - col[i]).abs() < 1e-12, "Φ[{i},{j}]");
+            }
+        }
+        for j in 0..2 {
+            let forcing: Vec<f64> = (0..3).map(|i| b[(i, j)]).collect();
+            let col = rk4(a.as_ref(), &forcing, &[0.0; 3], h, 2000);
+            for i in 0..3 {
+                assert!((gamma[(i, j)] - col[i]).abs() < 1e-12, "Γ[{i},{j}]");
+            }
+        }
+    }
+
+    #[test]
+    fn rejects_bad_input() {
+        assert!(matches!(
+            matrix_exponential(mat(&[&[1.0, 2.0]]).as_ref()),
+            Err(DesignError::NotSquare { what: "A", .. })
+        ));
+        let mut a = Mat::<f64>::zeros(2, 2);
+        a[(1, 0)] = f64::NAN;
+        assert!(matches!(
+            matrix_exponential(a.as_ref()),
+            Err(DesignError::NonFinite {
+                what: "A",
+                row: 1,
+                col: 0,
+                ..
+            })
+        ));
+        // e^{800} overflows f64.
+        assert!(matches!(
+            matrix_exponential(mat(&[&[800.0]]).as_ref()),
+            Err(DesignError::NonFinite {
+                what: "matrix exponential",
+                ..
+            })
+        ));
+        let a = mat(&[&[0.0, 1.0], &[0.0, 0.0]]);
+        let b = mat(&[&[0.0], &[1.0], &[0.0]]);
+        assert!(matches!(
+            zoh_discretise(a.as_ref(), b.as_ref(), 0.1),
+            Err(DesignError::DimensionMismatch { what: "B", .. })
+        ));
+        let b = mat(&[&[0.0], &[1.0]]);
+        for h in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(
+                zoh_discretise(a.as_ref(), b.as_ref(), h),
+                Err(DesignError::InvalidOption { name: "h", .. })
+            ));
+        }
+        assert_eq!(
+            matrix_exponential(Mat::zeros(0, 0).as_ref())
+                .unwrap()
+                .nrows(),
+            0
+        );
+    }
+}
