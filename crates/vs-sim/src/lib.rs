@@ -1,3 +1,12 @@
 //! Fixed-step closed-loop simulator with exact ZOH discretisation, sampled controllers, metrics and Monte Carlo campaigns.
-//!
-//! Work in progress: see the project's issues for what this crate will hold.
+
+pub mod closed_loop;
+pub mod elements;
+mod error;
+pub mod integrator;
+pub mod metrics;
+pub mod propagator;
+pub mod signals;
+pub mod trace;
+
+pub use error::SimError;

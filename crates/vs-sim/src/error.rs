@@ -1,0 +1,113 @@
+//! The error type of the simulator.
+//!
+//! Every fallible function of `vs-sim` returns [`SimError`]: configuration errors found before
+//! a run (a step outside an integrator's stability region, a controller period that is not a
+//! multiple of the step) and failures during a run (a state that turns non-finite). Outcomes
+//! of a run that finished, such as a sliding mode never reached, are fields of the metrics,
+//! not errors.
+
+use vs_design::{Complex64, DesignError};
+use vs_plant::PlantError;
+
+/// What can go wrong when building or running a simulation.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// A scalar setting (step, horizon, period, band, time) is non-finite or out of range.
+    #[error("{name} = {value} is invalid: it must be {requirement}")]
+    InvalidParameter {
+        /// The setting's name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must satisfy.
+        requirement: &'static str,
+    },
+    /// The step puts a stable mode of an LTI block outside the stability region of the chosen
+    /// explicit integrator: `|R(hλ)| > 1` with R its stability polynomial.
+    #[error(
+        "step h = {step} is unstable for {integrator} on mode λ = {eigenvalue} of {block}: |R(hλ)| = {amplification}"
+    )]
+    UnstableStep {
+        /// The block whose mode is violated.
+        block: &'static str,
+        /// The integrator's name.
+        integrator: &'static str,
+        /// The eigenvalue λ of A (Re λ < 0).
+        eigenvalue: Complex64,
+        /// The step h.
+        step: f64,
+        /// The amplification factor |R(hλ)| found (> 1).
+        amplification: f64,
+    },
+    /// The controller's sample period is not a positive integer multiple of the step.
+    #[error(
+        "controller period {period} is not an integer multiple of the step {step} (ratio {ratio})"
+    )]
+    PeriodNotMultiple {
+        /// The controller's sample period.
+        period: f64,
+        /// The integration step.
+        step: f64,
+        /// Their ratio.
+        ratio: f64,
+    },
+    /// Two blocks of one loop were built for different steps.
+    #[error("{block} was built for step {step}, the loop runs at {expected}")]
+    StepMismatch {
+        /// The block whose step differs.
+        block: &'static str,
+        /// Its step.
+        step: f64,
+        /// The loop's step (the plant's).
+        expected: f64,
+    },
+    /// A state turned NaN or infinite during a run.
+    #[error("state {index} of {block} is not finite ({value}) at t = {time}")]
+    NonFiniteState {
+        /// The time at which it was detected (the end of the step that produced it).
+        time: f64,
+        /// Which block.
+        block: &'static str,
+        /// The index of the state.
+        index: usize,
+        /// The value found.
+        value: f64,
+    },
+    /// Two lists that must have matching lengths do not (trace columns and a row, a schedule).
+    #[error("{what}: expected {expected} entries, found {found}")]
+    LengthMismatch {
+        /// What was being matched.
+        what: &'static str,
+        /// Entries required.
+        expected: usize,
+        /// Entries given.
+        found: usize,
+    },
+    /// A trace column asked for by name does not exist.
+    #[error("no trace column named {name:?}")]
+    UnknownColumn {
+        /// The name asked for.
+        name: String,
+    },
+    /// Writing a trace failed.
+    #[error("writing the trace failed: {message}")]
+    Io {
+        /// The I/O error's message.
+        message: String,
+    },
+    /// An error of the design layer (discretisation, eigenvalues).
+    #[error(transparent)]
+    Design(#[from] DesignError),
+    /// An error of the plant layer.
+    #[error(transparent)]
+    Plant(#[from] PlantError),
+}
+
+impl From<std::io::Error> for SimError {
+    fn from(e: std::io::Error) -> Self {
+        Self::Io {
+            message: e.to_string(),
+        }
+    }
+}

@@ -1,0 +1,380 @@
+//! Metrics of a run, computed from trace columns: the sliding-mode quantities of both
+//! papers (reaching time of S, the band |S| stays in after reaching, switching frequency and
+//! chattering amplitude of the control), tracking error integrals (paper A: `xm − xp`), and
+//! settling time.
+//!
+//! Definitions (samples `t_k`, values `s_k`, `u_k` of the recorded, possibly decimated trace):
+//!
+//! - reaching time: the first `t_k` with `|s_k| ≤ band`;
+//! - sliding band: `max |s_k|` over `t_k ≥` reaching time;
+//! - switching frequency: the number of sign changes of u (zeros skipped) after reaching,
+//!   divided by the time from reaching to the end;
+//! - chattering: the peak-to-peak of u after reaching, and the RMS of its high-frequency
+//!   part `u_k − ū_k`, with `ū_k` the mean of u over the samples within `±window/2` of `t_k`
+//!   (clipped to the after-reaching part). A window of several switching periods leaves in
+//!   `ū` the equivalent control and removes the switching;
+//! - tracking: `max |e|`, `RMS = sqrt(∫e² dt / T)`, `IAE = ∫|e| dt`, `ITAE = ∫ t |e| dt`,
+//!   trapezoidal rule over the samples;
+//! - settling time: the first `t_k` after which `|y − y_final| ≤ band` holds to the end.
+//!
+//! A quantity that is undefined for this run (S never reached the band) is `None`: it is an
+//! outcome, not an error.
+
+use crate::SimError;
+
+/// Sliding-mode metrics of one channel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlidingMetrics {
+    /// First time `|S| ≤ band`; `None` if never.
+    pub reaching_time: Option<f64>,
+    /// `max |S|` from the reaching time on.
+    pub sliding_band: Option<f64>,
+    /// Sign changes of the control per second after reaching (`None` if not reached or if
+    /// reaching happens at the last sample).
+    pub switching_frequency: Option<f64>,
+    /// Peak-to-peak of the control after reaching.
+    pub control_peak_to_peak: Option<f64>,
+    /// RMS of the control's high-frequency part after reaching.
+    pub control_high_frequency_rms: Option<f64>,
+}
+
+/// Settings of [`sliding_metrics`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlidingMetricsConfig {
+    /// The band |S| ≤ band that counts as reached (> 0).
+    pub band: f64,
+    /// The window (seconds, > 0) of the moving mean removed from the control to obtain its
+    /// high-frequency part.
+    pub window: f64,
+}
+
+/// Tracking-error integrals of one channel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackingMetrics {
+    /// `max |e|`.
+    pub max_abs: f64,
+    /// `sqrt(∫ e² dt / T)`.
+    pub rms: f64,
+    /// `∫ |e| dt`.
+    pub iae: f64,
+    /// `∫ t |e| dt`.
+    pub itae: f64,
+}
+
+fn check_series(t: &[f64], values: &[f64]) -> Result<(), SimError> {
+    if values.len() != t.len() {
+        return Err(SimError::LengthMismatch {
+            what: "samples and times",
+            expected: t.len(),
+            found: values.len(),
+        });
+    }
+    if t.len() < 2 {
+        return Err(SimError::LengthMismatch {
+            what: "samples (at least 2)",
+            expected: 2,
+            found: t.len(),
+        });
+    }
+    for w in t.windows(2) {
+        if w[1].partial_cmp(&w[0]) != Some(core::cmp::Ordering::Greater) {
+            return Err(SimError::InvalidParameter {
+                name: "sample time",
+                value: w[1],
+                requirement: "strictly increasing",
+            });
+        }
+    }
+    Ok(())
+}
+
+fn positive(name: &'static str, value: f64) -> Result<(), SimError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(SimError::InvalidParameter {
+            name,
+            value,
+            requirement: "finite and positive",
+        })
+    }
+}
+
+/// The sliding-mode metrics of the sliding variable `s` and the control `u` sampled at `t`.
+///
+/// # Errors
+/// [`SimError::LengthMismatch`] for series of different lengths or fewer than 2 samples;
+/// [`SimError::InvalidParameter`] for times not strictly increasing or a non-positive band
+/// or window.
+pub fn sliding_metrics(
+    t: &[f64],
+    s: &[f64],
+    u: &[f64],
+    config: &SlidingMetricsConfig,
+) -> Result<SlidingMetrics, SimError> {
+    check_series(t, s)?;
+    check_series(t, u)?;
+    positive("band", config.band)?;
+    positive("window", config.window)?;
+    let Some(reached) = s.iter().position(|v| v.abs() <= config.band) else {
+        return Ok(SlidingMetrics {
+            reaching_time: None,
+            sliding_band: None,
+            switching_frequency: None,
+            control_peak_to_peak: None,
+            control_high_frequency_rms: None,
+        });
+    };
+    let t_after = &t[reached..];
+    let u_after = &u[reached..];
+    let sliding_band = s[reached..].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let duration = t_after[t_after.len() - 1] - t_after[0];
+    let mut changes = 0usize;
+    let mut last_sign = 0.0;
+    for &v in u_after {
+        if v != 0.0 {
+            let sign = v.signum();
+            if last_sign != 0.0 && sign != last_sign {
+                changes += 1;
+            }
+            last_sign = sign;
+        }
+    }
+    let switching_frequency = (duration > 0.0).then(|| changes as f64 / duration);
+    let (low, high) = u_after
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    Ok(SlidingMetrics {
+        reaching_time: Some(t[reached]),
+        sliding_band: Some(sliding_band),
+        switching_frequency,
+        control_peak_to_peak: Some(high - low),
+        control_high_frequency_rms: Some(high_frequency_rms(t_after, u_after, config.window)),
+    })
+}
+
+/// RMS over the samples of `u_k − mean(u over |t − t_k| ≤ window/2)`, by prefix sums.
+fn high_frequency_rms(t: &[f64], u: &[f64], window: f64) -> f64 {
+    let mut prefix = Vec::with_capacity(u.len() + 1);
+    prefix.push(0.0);
+    for &v in u {
+        let last = prefix[prefix.len() - 1];
+        prefix.push(last + v);
+    }
+    let half = window / 2.0;
+    let (mut lo, mut hi) = (0usize, 0usize);
+    let mut sum_sq = 0.0;
+    for k in 0..u.len() {
+        while t[lo] < t[k] - half {
+            lo += 1;
+        }
+        while hi < u.len() && t[hi] <= t[k] + half {
+            hi += 1;
+        }
+        let mean = (prefix[hi] - prefix[lo]) / (hi - lo) as f64;
+        sum_sq += (u[k] - mean).powi(2);
+    }
+    (sum_sq / u.len() as f64).sqrt()
+}
+
+/// The tracking metrics of the error `e` sampled at `t`.
+///
+/// # Errors
+/// As [`sliding_metrics`] for the series.
+pub fn tracking_metrics(t: &[f64], e: &[f64]) -> Result<TrackingMetrics, SimError> {
+    check_series(t, e)?;
+    let mut max_abs = 0.0_f64;
+    let (mut sq, mut iae, mut itae) = (0.0, 0.0, 0.0);
+    for k in 0..t.len() {
+        max_abs = max_abs.max(e[k].abs());
+        if k > 0 {
+            let dt = t[k] - t[k - 1];
+            sq += 0.5 * dt * (e[k].powi(2) + e[k - 1].powi(2));
+            iae += 0.5 * dt * (e[k].abs() + e[k - 1].abs());
+            itae += 0.5 * dt * (t[k] * e[k].abs() + t[k - 1] * e[k - 1].abs());
+        }
+    }
+    let span = t[t.len() - 1] - t[0];
+    Ok(TrackingMetrics {
+        max_abs,
+        rms: (sq / span).sqrt(),
+        iae,
+        itae,
+    })
+}
+
+/// The first time after which `|y − final_value| ≤ band` holds to the end of the trace;
+/// `None` when the last sample is outside the band.
+///
+/// # Errors
+/// As [`sliding_metrics`] for the series; [`SimError::InvalidParameter`] for a band that is
+/// not finite and positive.
+pub fn settling_time(
+    t: &[f64],
+    y: &[f64],
+    final_value: f64,
+    band: f64,
+) -> Result<Option<f64>, SimError> {
+    check_series(t, y)?;
+    positive("band", band)?;
+    let outside = |v: f64| (v - final_value).abs() > band;
+    match y.iter().rposition(|&v| outside(v)) {
+        None => Ok(Some(t[0])),
+        Some(last) if last + 1 == y.len() => Ok(None),
+        Some(last) => Ok(Some(t[last + 1])),
+    }
+}
+
+/// The settling time into the band `fraction · |final_value − y(0)|` (the usual 2 % band
+/// with `fraction = 0.02`).
+///
+/// # Errors
+/// As [`settling_time`]; [`SimError::InvalidParameter`] for a non-positive fraction or a
+/// zero step `final_value = y(0)`.
+pub fn settling_time_relative(
+    t: &[f64],
+    y: &[f64],
+    final_value: f64,
+    fraction: f64,
+) -> Result<Option<f64>, SimError> {
+    check_series(t, y)?;
+    positive("fraction", fraction)?;
+    let step = (final_value - y[0]).abs();
+    positive("step size |final − initial|", step)?;
+    settling_time(t, y, final_value, fraction * step)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid(n: usize, h: f64) -> Vec<f64> {
+        (0..n).map(|k| k as f64 * h).collect()
+    }
+
+    #[test]
+    fn tracking_integrals_of_a_decaying_exponential() {
+        // e(t) = e^{−t} on [0, 10]: ∫|e| = 1 − e^{−10}, ∫ t|e| = 1 − 11 e^{−10},
+        // ∫ e² = (1 − e^{−20})/2. Trapezoid error with h = 1e-3 is h²/12 · |f'| ≈ 1e-7.
+        let t = grid(10_001, 1e-3);
+        let e: Vec<f64> = t.iter().map(|t| (-t).exp()).collect();
+        let m = tracking_metrics(&t, &e).unwrap();
+        assert_eq!(m.max_abs, 1.0);
+        assert!((m.iae - (1.0 - (-10.0_f64).exp())).abs() < 1e-6);
+        assert!((m.itae - (1.0 - 11.0 * (-10.0_f64).exp())).abs() < 1e-6);
+        let rms = ((1.0 - (-20.0_f64).exp()) / 2.0 / 10.0).sqrt();
+        assert!((m.rms - rms).abs() < 1e-6);
+    }
+
+    #[test]
+    fn settling_time_of_a_first_order_step() {
+        // y = 1 − e^{−t}: inside the 2 % band from t = ln 50 ≈ 3.912 on; h = 1e-3 bounds
+        // the discretisation of the answer.
+        let t = grid(10_001, 1e-3);
+        let y: Vec<f64> = t.iter().map(|t| 1.0 - (-t).exp()).collect();
+        let ts = settling_time_relative(&t, &y, 1.0, 0.02).unwrap().unwrap();
+        assert!((ts - 50.0_f64.ln()).abs() <= 1e-3);
+        assert_eq!(settling_time(&t, &y, 2.0, 0.1).unwrap(), None);
+        assert_eq!(settling_time(&t, &y, 0.5, 1.0).unwrap(), Some(0.0));
+    }
+
+    #[test]
+    fn sliding_metrics_of_a_synthetic_square_wave() {
+        // S decays linearly from 1 to 0 at t = 1, then stays at ±0.01; u is a ±2 square wave
+        // switching every 0.05 s after t = 1 (20 sign changes per second) around a mean of 0.
+        let h = 1e-3;
+        let t = grid(3001, h);
+        let s: Vec<f64> = t
+            .iter()
+            .enumerate()
+            .map(|(k, &t)| {
+                if t < 1.0 {
+                    1.0 - t
+                } else if k % 2 == 0 {
+                    0.01
+                } else {
+                    -0.01
+                }
+            })
+            .collect();
+        let u: Vec<f64> = t
+            .iter()
+            .map(|&t| {
+                if t < 1.0 {
+                    -2.0
+                } else if ((t - 1.0) / 0.05 + 1e-9).floor() as i64 % 2 == 0 {
+                    2.0
+                } else {
+                    -2.0
+                }
+            })
+            .collect();
+        let config = SlidingMetricsConfig {
+            band: 0.02,
+            window: 0.5,
+        };
+        let m = sliding_metrics(&t, &s, &u, &config).unwrap();
+        // |1 − t| ≤ 0.02 first at t = 0.98 (within one sample).
+        assert!((m.reaching_time.unwrap() - 0.98).abs() <= 1.5 * h);
+        // The largest |S| after reaching is S at the reaching sample, within one sample
+        // (slope 1, h = 1e-3) below the band.
+        let sliding_band = m.sliding_band.unwrap();
+        assert!(
+            sliding_band <= 0.02 && sliding_band >= 0.02 - 1.5 * h,
+            "{sliding_band}"
+        );
+        // 40 switches in the 2 s after t = 1, plus the one at t = 1 after reaching at 0.98.
+        let f = m.switching_frequency.unwrap();
+        assert!((f - 41.0 / 2.02).abs() < 0.1, "{f}");
+        assert_eq!(m.control_peak_to_peak, Some(4.0));
+        // The RMS of a ±2 square wave about its (nearly zero) mean is 2.
+        let rms = m.control_high_frequency_rms.unwrap();
+        assert!((rms - 2.0).abs() < 0.05, "{rms}");
+        let never = sliding_metrics(
+            &t,
+            &s,
+            &u,
+            &SlidingMetricsConfig {
+                band: 1e-3,
+                window: 0.5,
+            },
+        )
+        .unwrap();
+        assert_eq!(never.reaching_time, None);
+        assert_eq!(never.sliding_band, None);
+    }
+
+    #[test]
+    fn bad_series_are_refused() {
+        let t = [0.0, 1.0, 1.0];
+        assert!(matches!(
+            tracking_metrics(&t, &[0.0; 3]),
+            Err(SimError::InvalidParameter {
+                name: "sample time",
+                ..
+            })
+        ));
+        assert!(matches!(
+            tracking_metrics(&[0.0, 1.0], &[0.0; 3]),
+            Err(SimError::LengthMismatch { .. })
+        ));
+        assert!(matches!(
+            tracking_metrics(&[0.0], &[0.0]),
+            Err(SimError::LengthMismatch { .. })
+        ));
+        let config = SlidingMetricsConfig {
+            band: 0.0,
+            window: 1.0,
+        };
+        assert!(matches!(
+            sliding_metrics(&[0.0, 1.0], &[0.0; 2], &[0.0; 2], &config),
+            Err(SimError::InvalidParameter { name: "band", .. })
+        ));
+        assert!(matches!(
+            settling_time_relative(&[0.0, 1.0], &[1.0, 1.0], 1.0, 0.02),
+            Err(SimError::InvalidParameter { .. })
+        ));
+    }
+}

@@ -1,0 +1,305 @@
+//! Test signals of time: steps, step sequences, ramps, sines and pulse trains, for the
+//! reference r of paper A's model `ẋm = Am xm + Bm r` (fig. 3a: a 1 p.u. step; fig. 3b:
+//! ±0.2 p.u. steps) and for load disturbances entering the plant through a direction vector
+//! (paper A's `D F` with `D = e1`, a load torque on a truth model).
+//!
+//! Every constructor validates its parameters; evaluation allocates nothing.
+
+use nalgebra::SVector;
+
+use crate::SimError;
+
+/// A scalar signal `s(t)`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Signal {
+    shape: Shape,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Shape {
+    Constant(f64),
+    Steps {
+        initial: f64,
+        steps: Vec<(f64, f64)>,
+    },
+    Ramp {
+        start: f64,
+        slope: f64,
+    },
+    Sine {
+        amplitude: f64,
+        angular_frequency: f64,
+        phase: f64,
+    },
+    Pulses {
+        start: f64,
+        period: f64,
+        width: f64,
+        low: f64,
+        high: f64,
+    },
+}
+
+fn finite(name: &'static str, value: f64) -> Result<f64, SimError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(SimError::InvalidParameter {
+            name,
+            value,
+            requirement: "finite",
+        })
+    }
+}
+
+impl Signal {
+    /// The constant `level`.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] for a non-finite level.
+    pub fn constant(level: f64) -> Result<Self, SimError> {
+        Ok(Self {
+            shape: Shape::Constant(finite("level", level)?),
+        })
+    }
+
+    /// `before` for `t < time`, `after` from `time` on.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] for a non-finite argument.
+    pub fn step(time: f64, before: f64, after: f64) -> Result<Self, SimError> {
+        Self::step_sequence(before, &[(time, after)])
+    }
+
+    /// `initial` until the first listed time, then each listed `(time, level)` from its time
+    /// on; times must be strictly increasing.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] for a non-finite value or times out of order.
+    pub fn step_sequence(initial: f64, steps: &[(f64, f64)]) -> Result<Self, SimError> {
+        finite("initial", initial)?;
+        let mut previous = f64::NEG_INFINITY;
+        for &(time, level) in steps {
+            finite("step time", time)?;
+            finite("step level", level)?;
+            if time <= previous {
+                return Err(SimError::InvalidParameter {
+                    name: "step time",
+                    value: time,
+                    requirement: "strictly after the previous step time",
+                });
+            }
+            previous = time;
+        }
+        Ok(Self {
+            shape: Shape::Steps {
+                initial,
+                steps: steps.to_vec(),
+            },
+        })
+    }
+
+    /// `slope · (t − start)` from `start` on, 0 before.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] for a non-finite argument.
+    pub fn ramp(start: f64, slope: f64) -> Result<Self, SimError> {
+        Ok(Self {
+            shape: Shape::Ramp {
+                start: finite("start", start)?,
+                slope: finite("slope", slope)?,
+            },
+        })
+    }
+
+    /// `amplitude · sin(ω t + phase)`.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] for a non-finite argument.
+    pub fn sine(amplitude: f64, angular_frequency: f64, phase: f64) -> Result<Self, SimError> {
+        Ok(Self {
+            shape: Shape::Sine {
+                amplitude: finite("amplitude", amplitude)?,
+                angular_frequency: finite("angular frequency", angular_frequency)?,
+                phase: finite("phase", phase)?,
+            },
+        })
+    }
+
+    /// A pulse train: `high` for `width` seconds at the start of each `period` from `start`
+    /// on, `low` otherwise (and before `start`); `0 < width < period`.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] for a non-finite argument, a non-positive period or a
+    /// width outside `(0, period)`.
+    pub fn pulse_train(
+        start: f64,
+        period: f64,
+        width: f64,
+        low: f64,
+        high: f64,
+    ) -> Result<Self, SimError> {
+        finite("start", start)?;
+        finite("low", low)?;
+        finite("high", high)?;
+        if !(period.is_finite() && period > 0.0) {
+            return Err(SimError::InvalidParameter {
+                name: "period",
+                value: period,
+                requirement: "finite and positive",
+            });
+        }
+        if !(width > 0.0 && width < period) {
+            return Err(SimError::InvalidParameter {
+                name: "width",
+                value: width,
+                requirement: "strictly between 0 and the period",
+            });
+        }
+        Ok(Self {
+            shape: Shape::Pulses {
+                start,
+                period,
+                width,
+                low,
+                high,
+            },
+        })
+    }
+
+    /// The value at time `t`.
+    #[inline]
+    pub fn value(&self, t: f64) -> f64 {
+        match &self.shape {
+            Shape::Constant(level) => *level,
+            Shape::Steps { initial, steps } => {
+                let mut level = *initial;
+                for &(time, next) in steps {
+                    if t >= time {
+                        level = next;
+                    } else {
+                        break;
+                    }
+                }
+                level
+            }
+            Shape::Ramp { start, slope } => {
+                if t >= *start {
+                    slope * (t - start)
+                } else {
+                    0.0
+                }
+            }
+            Shape::Sine {
+                amplitude,
+                angular_frequency,
+                phase,
+            } => amplitude * (angular_frequency * t + phase).sin(),
+            Shape::Pulses {
+                start,
+                period,
+                width,
+                low,
+                high,
+            } => {
+                if t < *start {
+                    *low
+                } else if (t - start).rem_euclid(*period) < *width {
+                    *high
+                } else {
+                    *low
+                }
+            }
+        }
+    }
+}
+
+/// A disturbance `d(t) = direction · s(t)` added to a block's state derivative (paper A's
+/// `D F` with `D = e1`; a load torque on the load-inertia row of a truth model).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadDisturbance<const N: usize> {
+    direction: SVector<f64, N>,
+    signal: Signal,
+}
+
+impl<const N: usize> LoadDisturbance<N> {
+    /// The disturbance `direction · signal(t)`.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidParameter`] for a non-finite direction entry.
+    pub fn new(direction: SVector<f64, N>, signal: Signal) -> Result<Self, SimError> {
+        for &v in direction.iter() {
+            finite("disturbance direction", v)?;
+        }
+        Ok(Self { direction, signal })
+    }
+
+    /// The derivative term at time `t`.
+    #[inline]
+    pub fn value(&self, t: f64) -> SVector<f64, N> {
+        self.direction * self.signal.value(t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shapes_at_chosen_times() {
+        let s = Signal::step_sequence(0.0, &[(1.0, 0.2), (2.0, -0.2)]).unwrap();
+        assert_eq!([s.value(0.5), s.value(1.0), s.value(3.0)], [0.0, 0.2, -0.2]);
+        let r = Signal::ramp(1.0, 2.0).unwrap();
+        assert_eq!([r.value(0.0), r.value(2.5)], [0.0, 3.0]);
+        let w = Signal::sine(2.0, std::f64::consts::PI, 0.0).unwrap();
+        assert!((w.value(0.5) - 2.0).abs() < 1e-15);
+        let p = Signal::pulse_train(1.0, 2.0, 0.5, -1.0, 1.0).unwrap();
+        assert_eq!(
+            [p.value(0.9), p.value(1.2), p.value(1.6), p.value(3.1)],
+            [-1.0, 1.0, -1.0, 1.0]
+        );
+        let d = LoadDisturbance::new(
+            SVector::<f64, 2>::new(1.0, 0.0),
+            Signal::step(0.5, 0.0, 3.0).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(d.value(1.0), SVector::<f64, 2>::new(3.0, 0.0));
+        assert_eq!(Signal::constant(4.0).unwrap().value(-7.0), 4.0);
+    }
+
+    #[test]
+    fn rejects_bad_parameters() {
+        assert!(matches!(
+            Signal::step_sequence(0.0, &[(1.0, 0.2), (1.0, 0.3)]),
+            Err(SimError::InvalidParameter {
+                name: "step time",
+                ..
+            })
+        ));
+        assert!(matches!(
+            Signal::pulse_train(0.0, 1.0, 1.0, 0.0, 1.0),
+            Err(SimError::InvalidParameter { name: "width", .. })
+        ));
+        assert!(matches!(
+            Signal::pulse_train(0.0, -1.0, 0.5, 0.0, 1.0),
+            Err(SimError::InvalidParameter { name: "period", .. })
+        ));
+        assert!(matches!(
+            Signal::sine(f64::NAN, 1.0, 0.0),
+            Err(SimError::InvalidParameter {
+                name: "amplitude",
+                ..
+            })
+        ));
+        assert!(matches!(
+            LoadDisturbance::new(
+                SVector::<f64, 1>::new(f64::INFINITY),
+                Signal::constant(1.0).unwrap()
+            ),
+            Err(SimError::InvalidParameter {
+                name: "disturbance direction",
+                ..
+            })
+        ));
+    }
+}
