@@ -11,9 +11,10 @@
 //! (Φ, Γ, Ψ) at the change instants and never rebuilds per step.
 
 use nalgebra::{SMatrix, SVector};
+use vs_design::StateSpace;
 use vs_design::dense::{from_static, to_static};
 use vs_design::expm::zoh_discretise;
-use vs_plant::block::{ContinuousBlock, LinearBlock};
+use vs_plant::block::{ContinuousBlock, LinearBlock, LinearSystem};
 
 use crate::SimError;
 use crate::integrator::{Integrator, check_stability};
@@ -171,6 +172,20 @@ impl<const N: usize, const M: usize, const P: usize> ExactZoh<N, M, P> {
         step: f64,
     ) -> Result<Self, SimError> {
         Self::with_changes(name, block, step, &[])
+    }
+
+    /// Converts a validated [`StateSpace`] into a fixed-size block and discretises it.
+    ///
+    /// # Errors
+    /// [`SimError::Plant`] when the model's dimensions differ from `N`, `M`, `P`; as
+    /// [`ExactZoh::new`].
+    pub fn from_state_space(
+        name: &'static str,
+        sys: &StateSpace,
+        step: f64,
+    ) -> Result<Self, SimError> {
+        let block = LinearSystem::<N, M, P>::from_state_space(sys)?;
+        Self::new(name, &block, step)
     }
 
     /// Discretises the block and each parameter change (strictly increasing times, all

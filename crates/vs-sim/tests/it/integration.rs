@@ -56,6 +56,10 @@ fn orders_of_convergence_on_an_lti_block() {
         let e2 = (integrate(integrator, h / 2.0, t_end) - exact).norm();
         let ratio = e1 / e2;
         let expected = 2.0_f64.powi(integrator.order() as i32);
+        eprintln!(
+            "{}: h = {h}, error {e1:.3e}, h/2: {e2:.3e}, ratio {ratio:.3}",
+            integrator.name()
+        );
         assert!(
             (ratio / expected - 1.0).abs() < 0.15,
             "{}: ratio {ratio}, expected {expected}",
@@ -88,6 +92,7 @@ fn exact_zoh_matches_rk4_at_a_tiny_step_under_forcing() {
             );
         }
     }
+    eprintln!("ZOH vs RK4 (1e-4) after 2 s: {:.3e}", (x_zoh - x_rk).norm());
     assert!((x_zoh - x_rk).norm() < 1e-11, "{}", (x_zoh - x_rk).norm());
 }
 

@@ -62,6 +62,12 @@ fn double_integrator_sliding_mode_reaching_time_band_and_switching() {
     let band = 3.0_f64.sqrt() * period;
     let m = sliding_metrics(t, &s, u, &SlidingMetricsConfig { band, window: 0.2 }).unwrap();
     let reaching = m.reaching_time.unwrap();
+    eprintln!(
+        "double integrator: t_r (continuous) {t_r:.5}, reaching {reaching:.4}, band {:.5} (bound {band:.5}), switching {:.2} Hz, HF RMS {:.3}",
+        m.sliding_band.unwrap(),
+        m.switching_frequency.unwrap(),
+        m.control_high_frequency_rms.unwrap()
+    );
     // |s| ≤ band first happens within band/|ṡ| ≤ T_c before t_r (|ṡ| = √3 there).
     assert!(
         reaching <= t_r + h && reaching >= t_r - period - h,
@@ -352,4 +358,58 @@ fn trace_csv_parses_back_to_the_recorded_values() {
             assert_eq!(row[j].to_bits(), value.to_bits(), "column {name}");
         }
     }
+}
+
+/// A nonlinear block `ẋ = −x² + u`, `y = x`.
+struct Quadratic;
+
+impl vs_plant::block::ContinuousBlock<1, 1, 1> for Quadratic {
+    fn derivative(&self, _t: f64, x: &SVector<f64, 1>, u: &SVector<f64, 1>) -> SVector<f64, 1> {
+        SVector::<f64, 1>::new(-x[0] * x[0] + u[0])
+    }
+    fn output(&self, _t: f64, x: &SVector<f64, 1>, _u: &SVector<f64, 1>) -> SVector<f64, 1> {
+        *x
+    }
+}
+
+#[test]
+fn nonlinear_plant_integrated_by_rk4_inside_the_loop() {
+    // With zero control and a unit load disturbance, ẋ = 1 − x² from 0 gives x = tanh t.
+    // RK4 with h = 1e-3 has a global error of order h⁴ ≈ 1e-12 here.
+    let h = 1e-3;
+    let plant = vs_sim::propagator::ExplicitBlock::new(
+        "truth plant",
+        Quadratic,
+        vs_sim::integrator::Integrator::Rk4,
+        h,
+    )
+    .unwrap();
+    let mut sim = ClosedLoop {
+        plant,
+        plant_initial: SVector::<f64, 1>::zeros(),
+        model: NoBlock::new(h).unwrap(),
+        model_initial: SVector::zeros(),
+        reference: [],
+        disturbances: vec![
+            LoadDisturbance::new(SVector::<f64, 1>::new(1.0), Signal::constant(1.0).unwrap())
+                .unwrap(),
+        ],
+        actuator: Passthrough,
+        sensor: Passthrough,
+        controller: OutputRelay { k: 0.0, period: h },
+    };
+    let trace = sim
+        .run(&RunConfig {
+            horizon: 2.0,
+            decimation: 100,
+        })
+        .unwrap();
+    let t = trace.column("t").unwrap();
+    let x = trace.column("xp1").unwrap();
+    let worst = t
+        .iter()
+        .zip(x)
+        .map(|(t, x)| (x - t.tanh()).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-10, "{worst:e}");
 }

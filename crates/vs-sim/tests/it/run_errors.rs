@@ -177,3 +177,30 @@ fn non_finite_controller_output_is_reported() {
         other => panic!("unexpected {other:?}"),
     }
 }
+
+#[test]
+fn lower_layer_errors_convert() {
+    use vs_design::dense::from_rows;
+    // A 2-state model into a 3-state propagator: the plant layer's dimension error.
+    let sys = vs_design::StateSpace::from_pair(
+        from_rows("A", &[&[0.0, 1.0], &[0.0, 0.0]]).unwrap(),
+        from_rows("B", &[&[0.0], &[1.0]]).unwrap(),
+    )
+    .unwrap();
+    assert!(matches!(
+        ExactZoh::<3, 1, 3>::from_state_space("plant", &sys, 0.1),
+        Err(SimError::Plant(vs_plant::PlantError::Design(
+            vs_design::DesignError::DimensionMismatch { what: "A", .. }
+        )))
+    ));
+    assert!(ExactZoh::<2, 1, 2>::from_state_space("plant", &sys, 0.1).is_ok());
+    // e^{Ah} with Ah = 1000 overflows: the design layer's error.
+    let fast = linear::<1, 1>(&[&[1000.0]], &[&[1.0]]);
+    assert!(matches!(
+        ExactZoh::<1, 1, 1>::new("plant", &fast, 1.0),
+        Err(SimError::Design(vs_design::DesignError::NonFinite {
+            what: "matrix exponential",
+            ..
+        }))
+    ));
+}
