@@ -11,6 +11,7 @@
 //! - [`model_following`]: Erzberger's perfect model-following conditions with residuals.
 //! - [`zeros`]: invariant zeros (Rosenbrock pencil, and the zero dynamics as a cross-check).
 //! - [`dense`]: matrix construction, validation, eigenvalues and the faer ↔ nalgebra boundary.
+//! - [`expm`]: the matrix exponential and the exact zero-order-hold discretisation.
 //!
 //! Every fallible function returns [`DesignError`].
 //!
@@ -28,6 +29,7 @@
 pub mod controllability;
 pub mod dense;
 mod error;
+pub mod expm;
 pub mod model_following;
 pub mod placement;
 pub mod regular_form;
