@@ -102,6 +102,9 @@ pub enum SimError {
     /// An error of the plant layer.
     #[error(transparent)]
     Plant(#[from] PlantError),
+    /// An error of the control layer (a controller design that is refused).
+    #[error(transparent)]
+    Control(#[from] vs_control::ControlError),
 }
 
 impl From<std::io::Error> for SimError {

@@ -10,6 +10,8 @@
 //! - [`closed_loop`]: the sampled loop of both papers (reference model, controller at its own
 //!   period with held output, actuator, plant, sensor).
 //! - [`trace`]: decimated columnar traces and their CSV form.
+//! - [`scenarios`]: the closed loops of the papers, shared by tests, benchmarks and the
+//!   reproduction.
 //! - [`metrics`]: reaching time, sliding band, switching frequency, chattering, tracking
 //!   error integrals, settling time.
 //!
@@ -70,6 +72,7 @@ mod error;
 pub mod integrator;
 pub mod metrics;
 pub mod propagator;
+pub mod scenarios;
 pub mod signals;
 pub mod trace;
 

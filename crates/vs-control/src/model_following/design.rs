@@ -371,15 +371,23 @@ impl ModelFollowingDesign {
         &self.sliding_on_plant
     }
 
-    /// The run-time controller on fixed-size matrices: `N` states, `M` inputs, `Q` model
-    /// inputs, `ND` exogenous inputs.
+    /// The run-time controller on fixed-size matrices, sampled every `sample_period`
+    /// seconds: `N` states, `M` inputs, `Q` model inputs, `ND` exogenous inputs.
     ///
     /// # Errors
     /// [`ControlError::Design`] with a dimension mismatch when the sizes differ from the
-    /// design's.
+    /// design's; [`ControlError::InvalidParameter`] for a non-positive or non-finite period.
     pub fn controller<const N: usize, const M: usize, const Q: usize, const ND: usize>(
         &self,
+        sample_period: f64,
     ) -> Result<ModelFollowingController<N, M, Q, ND>, ControlError> {
+        if !(sample_period.is_finite() && sample_period > 0.0) {
+            return Err(ControlError::InvalidParameter {
+                name: "sample_period",
+                value: sample_period,
+                requirement: "finite and positive",
+            });
+        }
         Ok(ModelFollowingController::from_parts(
             super::law::LawMatrices {
                 c: to_static("C", self.c.as_ref())?,
@@ -392,6 +400,7 @@ impl ModelFollowingDesign {
                 abs_cd_fbar: to_static("|C D| f_bound", self.abs_cd_fbar.as_ref())?,
                 abs_c_bbar: to_static("|C| b_bound", self.abs_c_bbar.as_ref())?,
             },
+            sample_period,
             self.beta,
             self.options.eta,
             self.options.gain_floor,

@@ -14,7 +14,11 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::ControlError;
+use crate::{ControlError, Controller, LoopMeasurement};
+
+/// Names of the diagnostics: the gain, then S1…S8 (controllers with more than eight inputs
+/// expose the first eight).
+const DIAGNOSTIC_NAMES: [&str; 9] = ["k", "S1", "S2", "S3", "S4", "S5", "S6", "S7", "S8"];
 
 /// The switching function σ applied component-wise to S.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -96,6 +100,7 @@ pub(crate) struct LawMatrices<const N: usize, const M: usize, const Q: usize, co
 pub struct ModelFollowingController<const N: usize, const M: usize, const Q: usize, const ND: usize>
 {
     law: LawMatrices<N, M, Q, ND>,
+    sample_period: f64,
     inv_one_minus_beta: f64,
     eta: f64,
     gain_floor: f64,
@@ -110,6 +115,7 @@ impl<const N: usize, const M: usize, const Q: usize, const ND: usize>
 {
     pub(crate) fn from_parts(
         law: LawMatrices<N, M, Q, ND>,
+        sample_period: f64,
         beta: f64,
         eta: f64,
         gain_floor: f64,
@@ -117,6 +123,7 @@ impl<const N: usize, const M: usize, const Q: usize, const ND: usize>
     ) -> Self {
         Self {
             law,
+            sample_period,
             inv_one_minus_beta: 1.0 / (1.0 - beta),
             eta,
             gain_floor,
@@ -172,5 +179,47 @@ impl<const N: usize, const M: usize, const Q: usize, const ND: usize>
         self.last_s = SVector::zeros();
         self.last_gain = 0.0;
         self.last_u_eq = SVector::zeros();
+    }
+}
+
+/// In the sampled loop the controller reads the reference model's state, the plant state
+/// (the loop's measured output, C = I) and the model input r; the exogenous input F is not
+/// measured (F̂ = 0), so its whole size must be covered by the bound f̄ of the design.
+impl<const N: usize, const M: usize, const Q: usize, const ND: usize> Controller
+    for ModelFollowingController<N, M, Q, ND>
+{
+    type Measurement = LoopMeasurement<N, N, Q>;
+    type Output = SVector<f64, M>;
+
+    fn sample_period(&self) -> f64 {
+        self.sample_period
+    }
+
+    #[inline]
+    fn update(&mut self, measurement: &Self::Measurement) -> Self::Output {
+        let meas = ModelFollowingMeasurement {
+            x_m: measurement.model_state,
+            x_p: measurement.measured_output,
+            r: measurement.reference,
+            f_hat: SVector::zeros(),
+        };
+        self.control(&meas)
+    }
+
+    fn reset(&mut self) {
+        ModelFollowingController::reset(self);
+    }
+
+    fn diagnostic_names(&self) -> &'static [&'static str] {
+        &DIAGNOSTIC_NAMES[..1 + M.min(8)]
+    }
+
+    fn diagnostics(&self, out: &mut [f64]) {
+        if let Some((gain, rest)) = out.split_first_mut() {
+            *gain = self.last_gain;
+            for (o, s) in rest.iter_mut().zip(self.last_s.iter()) {
+                *o = *s;
+            }
+        }
     }
 }

@@ -58,7 +58,7 @@ fn reaching_condition_holds_for_every_plant_in_the_box() {
     )
     .unwrap();
     assert!(design.beta() < 1.0);
-    let mut ctrl = design.controller::<N, M, 1, 1>().unwrap();
+    let mut ctrl = design.controller::<N, M, 1, 1>(1e-3).unwrap();
     let mut checked = 0;
     for _ in 0..2000 {
         // A plant inside the box: each entry moved by at most its bound.

@@ -7,4 +7,5 @@ mod allocation;
 mod common;
 mod integration;
 mod loops;
+mod paper_a;
 mod run_errors;
