@@ -16,7 +16,100 @@ pub enum PlantError {
         /// What it must satisfy.
         requirement: &'static str,
     },
+    /// Two corners of the hysteresis loop are in the wrong order, so the loop is not
+    /// well formed.
+    #[error("corner {corner} = ({v}, {u}) must lie {requirement} corner {other}")]
+    CornerOrder {
+        /// The corner at fault (`P_tr`, `P_tl`, `P_bl` or `P_br`).
+        corner: &'static str,
+        /// The corner it is compared with.
+        other: &'static str,
+        /// The required relation, e.g. `"left of"`, `"below"`.
+        requirement: &'static str,
+        /// Abscissa of the corner at fault.
+        v: f64,
+        /// Ordinate of the corner at fault.
+        u: f64,
+    },
+    /// The initial (or restored) output of an element with memory lies outside the band
+    /// `[lower, upper]` admissible at its input.
+    #[error("output {output} at input {input} is outside the loop [{lower}, {upper}]")]
+    InitialOutputOutsideLoop {
+        /// The input of the state.
+        input: f64,
+        /// The output given.
+        output: f64,
+        /// The ascending boundary at that input.
+        lower: f64,
+        /// The descending boundary at that input.
+        upper: f64,
+    },
+    /// A describing-function quantity was asked for at an amplitude where it is not defined
+    /// (e.g. the first-order fit of the backlash describing function for `M ≤ D`).
+    #[error("amplitude {amplitude} is out of range: it must exceed {minimum}")]
+    AmplitudeOutOfRange {
+        /// The amplitude M given.
+        amplitude: f64,
+        /// The smallest admissible amplitude (exclusive).
+        minimum: f64,
+    },
+    /// A branch of the hysteresis cannot be inverted (it is flat or at infinity).
+    #[error("branch {branch} cannot be inverted: {reason}")]
+    BranchNotInvertible {
+        /// The branch's name.
+        branch: &'static str,
+        /// Why not.
+        reason: &'static str,
+    },
+    /// The mid-curve of a hysteresis loop is flat on an interval, so the nominal sensor
+    /// inverse does not exist.
+    #[error("the mid-curve of the loop is flat on [{from}, {to}], so it has no inverse")]
+    NotStrictlyIncreasing {
+        /// Left end of the flat interval.
+        from: f64,
+        /// Right end of the flat interval.
+        to: f64,
+    },
     /// An error of the design layer (dimensions, non-finite matrices, …).
     #[error(transparent)]
     Design(#[from] DesignError),
+}
+
+/// Checks that `value` is finite.
+pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, PlantError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(PlantError::InvalidParameter {
+            name,
+            value,
+            requirement: "finite",
+        })
+    }
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, PlantError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(PlantError::InvalidParameter {
+            name,
+            value,
+            requirement: "finite and > 0",
+        })
+    }
+}
+
+/// Checks that `value` is finite and non-negative.
+pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, PlantError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(PlantError::InvalidParameter {
+            name,
+            value,
+            requirement: "finite and >= 0",
+        })
+    }
 }

@@ -2,9 +2,12 @@
 //! of paper B), the backlash describing function, and hard nonlinear elements (backlash, dead
 //! zone, saturation, friction, relay, the extended hysteresis of paper B).
 //!
-//! The run-time interface the simulator steps is in [`block`].
+//! The run-time interface the simulator steps is in [`block`]; the elements are in
+//! [`nonlinear`], the describing functions in [`describing_function`].
 
 pub mod block;
+pub mod describing_function;
 mod error;
+pub mod nonlinear;
 
 pub use error::PlantError;
