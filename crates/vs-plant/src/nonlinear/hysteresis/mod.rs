@@ -10,6 +10,7 @@
 //! - [`inverse`]: branch inverses and the nominal sensor inverse `f̂_y⁻¹`;
 //! - [`uncertainty`]: the [`ParameterBox`] and the bounds on `f − f̂`.
 
+mod coefficients;
 pub mod inverse;
 pub mod motion;
 pub mod params;
