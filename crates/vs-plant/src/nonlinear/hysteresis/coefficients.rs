@@ -140,7 +140,7 @@ pub struct Corners {
     pub bottom_right: Point,
 }
 
-/// The ten raw coefficients, unvalidated: the input of [`HysteresisParams::new`] and the
+/// The ten raw coefficients, unvalidated: the input of [`HysteresisParams::new`](super::HysteresisParams::new) and the
 /// points of a [`ParameterBox`](super::ParameterBox).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HysteresisCoefficients {
