@@ -1,8 +1,14 @@
-//! Integration tests of vs-plant, compiled as one binary.
+//! Integration tests of vs-plant, compiled as one binary: the plant models against finite
+//! differences and reference values, the extended hysteresis against its special cases and
+//! its defining properties, and the describing functions against Fourier integrals of the
+//! simulated elements.
+
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod b747;
 mod dc_motor;
+mod describing_function;
 mod gear;
+mod hysteresis;
 mod integrate;
 mod paper_a;
