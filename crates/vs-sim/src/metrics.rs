@@ -29,8 +29,8 @@ pub struct SlidingMetrics {
     pub reaching_time: Option<f64>,
     /// `max |S|` from the reaching time on.
     pub sliding_band: Option<f64>,
-    /// Sign changes of the control per second after reaching (`None` if not reached or if
-    /// reaching happens at the last sample).
+    /// Sign changes of the sliding variable per second after reaching — the switching of
+    /// `sgn(S)` — (`None` if not reached or if reaching happens at the last sample).
     pub switching_frequency: Option<f64>,
     /// Peak-to-peak of the control after reaching.
     pub control_peak_to_peak: Option<f64>,
@@ -129,9 +129,11 @@ pub fn sliding_metrics(
     let u_after = &u[reached..];
     let sliding_band = s[reached..].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     let duration = t_after[t_after.len() - 1] - t_after[0];
+    // The switching term is sgn(S): count the sign changes of S (the control itself may keep
+    // one sign when the equivalent control exceeds the switching amplitude).
     let mut changes = 0usize;
     let mut last_sign = 0.0;
-    for &v in u_after {
+    for &v in &s[reached..] {
         if v != 0.0 {
             let sign = v.signum();
             if last_sign != 0.0 && sign != last_sign {
@@ -282,34 +284,27 @@ mod tests {
 
     #[test]
     fn sliding_metrics_of_a_synthetic_square_wave() {
-        // S decays linearly from 1 to 0 at t = 1, then stays at ±0.01; u is a ±2 square wave
-        // switching every 0.05 s after t = 1 (20 sign changes per second) around a mean of 0.
+        // S decays linearly from 1 to 0 at t = 1, then switches between ∓0.01 every 0.05 s
+        // (20 sign changes per second); u = −200 S is the matching ±2 square wave around a
+        // mean of 0 (before t = 1, u = −2).
         let h = 1e-3;
         let t = grid(3001, h);
         let s: Vec<f64> = t
             .iter()
-            .enumerate()
-            .map(|(k, &t)| {
+            .map(|&t| {
                 if t < 1.0 {
                     1.0 - t
-                } else if k % 2 == 0 {
-                    0.01
-                } else {
+                } else if ((t - 1.0) / 0.05 + 1e-9).floor() as i64 % 2 == 0 {
                     -0.01
+                } else {
+                    0.01
                 }
             })
             .collect();
         let u: Vec<f64> = t
             .iter()
-            .map(|&t| {
-                if t < 1.0 {
-                    -2.0
-                } else if ((t - 1.0) / 0.05 + 1e-9).floor() as i64 % 2 == 0 {
-                    2.0
-                } else {
-                    -2.0
-                }
-            })
+            .zip(&s)
+            .map(|(&t, &s)| if t < 1.0 { -2.0 } else { -200.0 * s })
             .collect();
         let config = SlidingMetricsConfig {
             band: 0.02,
