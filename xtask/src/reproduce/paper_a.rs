@@ -2,6 +2,7 @@
 //! Tables of the printed data and their checks, the switching-vector design, the backlash
 //! describing function, the simulations of section 6, and runs beyond the paper.
 
+mod beyond;
 mod describing;
 mod design;
 mod simulation;
@@ -28,5 +29,9 @@ pub fn run(ctx: &mut Context) -> Result<(), String> {
     describing::section(ctx)?;
     ctx.progress("paper A: simulations of section 6");
     simulation::section_6(ctx)?;
+    ctx.progress("paper A: truth model of the gear");
+    beyond::truth_model(ctx)?;
+    ctx.progress("paper A: boundary-layer and sample-period sweeps");
+    beyond::sweeps(ctx)?;
     Ok(())
 }

@@ -77,7 +77,7 @@ pub fn metrics(trace: Trace, period: f64) -> Result<RunResult, String> {
     let u = trace.column("u1").map_err(e)?;
     let k = trace.column("k").map_err(e)?;
     let xm2 = trace.column("xm2").map_err(e)?;
-    let xp2 = trace.column("xp2").map_err(e)?;
+    let xp2 = trace.column("ym2").map_err(e)?;
     let gain_max = k.iter().copied().fold(0.0, f64::max);
     let band_limit = 2.0 * gain_max * period;
     let m = sliding_metrics(
