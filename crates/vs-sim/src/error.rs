@@ -4,7 +4,9 @@
 //! a run (a step outside an integrator's stability region, a controller period that is not a
 //! multiple of the step) and failures during a run (a state that turns non-finite). Outcomes
 //! of a run that finished, such as a sliding mode never reached, are fields of the metrics,
-//! not errors.
+//! not errors. Monte Carlo campaigns add invalid parameter bounds, counts and non-finite
+//! metric values; a run of a campaign that fails is recorded in the campaign, not returned
+//! as an error of the whole campaign.
 
 use vs_design::{Complex64, DesignError};
 use vs_plant::PlantError;
@@ -94,6 +96,52 @@ pub enum SimError {
     #[error("writing the trace failed: {message}")]
     Io {
         /// The I/O error's message.
+        message: String,
+    },
+    /// The bounds of a sampled parameter are not finite, not ordered (`lower ≤ upper`), or
+    /// span a width `upper − lower` that overflows.
+    #[error("bounds [{lower}, {upper}] of parameter {name:?} are invalid: {requirement}")]
+    InvalidBounds {
+        /// The parameter's name.
+        name: String,
+        /// The lower bound given.
+        lower: f64,
+        /// The upper bound given.
+        upper: f64,
+        /// What the bounds must satisfy.
+        requirement: &'static str,
+    },
+    /// Two sampled parameters share a name.
+    #[error("parameter name {name:?} appears more than once")]
+    DuplicateParameter {
+        /// The repeated name.
+        name: String,
+    },
+    /// A count (runs, threads, histogram bins, parameters, values) is out of range.
+    #[error("{name} = {value} is invalid: it must be {requirement}")]
+    InvalidCount {
+        /// The count's name.
+        name: &'static str,
+        /// The value given.
+        value: usize,
+        /// What it must satisfy.
+        requirement: &'static str,
+    },
+    /// A value to be summarised is NaN or infinite (a metric that is undefined for a run
+    /// must be reported as missing, not as a non-finite number).
+    #[error("{what} {index} is not finite ({value})")]
+    NonFiniteValue {
+        /// What the values are (a campaign's runs, a histogram's values).
+        what: &'static str,
+        /// The index of the value (the run index for a campaign).
+        index: usize,
+        /// The value found.
+        value: f64,
+    },
+    /// The thread pool of a campaign could not be built.
+    #[error("building the campaign's thread pool failed: {message}")]
+    ThreadPool {
+        /// The pool builder's message.
         message: String,
     },
     /// An error of the design layer (discretisation, eigenvalues).

@@ -12,6 +12,8 @@
 //! - [`trace`]: decimated columnar traces and their CSV form.
 //! - [`metrics`]: reaching time, sliding band, switching frequency, chattering, tracking
 //!   error integrals, settling time.
+//! - [`monte_carlo`]: reproducible parallel campaigns over sampled parameters, and the
+//!   summary statistics and histograms of their metrics.
 //!
 //! Every fallible function returns [`SimError`].
 //!
@@ -69,6 +71,7 @@ pub mod elements;
 mod error;
 pub mod integrator;
 pub mod metrics;
+pub mod monte_carlo;
 pub mod propagator;
 pub mod signals;
 pub mod trace;

@@ -1,5 +1,6 @@
 //! Integration tests of the simulator: integrator accuracy, exact discretisation, the sampled
-//! loops of both papers on small hand-solvable cases, run errors and CSV output.
+//! loops of both papers on small hand-solvable cases, run errors, CSV output and Monte Carlo
+//! campaigns.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
@@ -7,4 +8,5 @@ mod allocation;
 mod common;
 mod integration;
 mod loops;
+mod monte_carlo;
 mod run_errors;
