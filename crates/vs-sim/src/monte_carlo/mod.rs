@@ -91,8 +91,8 @@ impl CampaignOptions {
 }
 
 /// The runs of a campaign in run order: each run's parameters and outcome, and throughput
-/// figures.
-#[derive(Debug, Clone, PartialEq)]
+/// figures. (Not `PartialEq`: the wall time differs between otherwise identical campaigns.)
+#[derive(Debug, Clone)]
 pub struct Campaign<P, R, E = SimError> {
     seed: u64,
     parameters: Vec<P>,
