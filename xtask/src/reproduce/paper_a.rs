@@ -3,6 +3,7 @@
 //! describing function, the simulations of section 6, and runs beyond the paper.
 
 mod beyond;
+mod campaign;
 mod describing;
 mod design;
 mod simulation;
@@ -33,5 +34,7 @@ pub fn run(ctx: &mut Context) -> Result<(), String> {
     beyond::truth_model(ctx)?;
     ctx.progress("paper A: boundary-layer and sample-period sweeps");
     beyond::sweeps(ctx)?;
+    ctx.progress("paper A: Monte Carlo campaign");
+    campaign::section(ctx)?;
     Ok(())
 }
