@@ -16,6 +16,9 @@ fn e(x: impl std::fmt::Display) -> String {
     x.to_string()
 }
 
+/// A metric of the campaign: summary key, report label, extractor.
+type MetricSpec = (&'static str, &'static str, fn(&RunMetrics) -> Option<f64>);
+
 /// Per-run metrics.
 #[derive(Debug, Clone, Copy)]
 struct RunMetrics {
@@ -107,7 +110,7 @@ pub fn section(ctx: &mut Context) -> Result<(), String> {
     );
     let mut rows = Vec::new();
     let mut figures = Vec::new();
-    let metrics_list: [(&str, &str, fn(&RunMetrics) -> Option<f64>); 4] = [
+    let metrics_list: [MetricSpec; 4] = [
         ("reaching_time", "reaching time (s)", |m| m.reaching),
         ("sliding_band", "max |S| after reaching", |m| m.band),
         ("rms_speed_error", "RMS speed error", |m| Some(m.rms_error)),
