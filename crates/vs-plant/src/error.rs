@@ -132,3 +132,31 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<f64, PlantE
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn checks_name_the_parameter_and_keep_the_value() {
+        assert_eq!(positive("x", 2.0), Ok(2.0));
+        assert_eq!(non_negative("x", 0.0), Ok(0.0));
+        assert_eq!(finite("x", -3.0), Ok(-3.0));
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(matches!(
+                positive("x", bad),
+                Err(PlantError::InvalidParameter { name: "x", .. })
+            ));
+        }
+        for bad in [-1e-300, f64::NAN, f64::NEG_INFINITY] {
+            assert!(matches!(
+                non_negative("y", bad),
+                Err(PlantError::InvalidParameter { name: "y", .. })
+            ));
+        }
+        assert!(matches!(
+            finite("z", f64::NAN),
+            Err(PlantError::InvalidParameter { name: "z", .. })
+        ));
+    }
+}

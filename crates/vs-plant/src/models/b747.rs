@@ -10,9 +10,9 @@
 
 use vs_design::{Mat, StateSpace};
 
-use super::validate::positive;
 use crate::PlantError;
 use crate::block::LinearSystem;
+use crate::error::positive;
 
 /// The state matrix A, state `[β, r, p, φ]`.
 pub const B747_A: [[f64; 4]; 4] = [

@@ -22,9 +22,9 @@
 
 use nalgebra::SVector;
 
-use super::validate::{finite, positive};
 use crate::PlantError;
 use crate::block::ContinuousBlock;
+use crate::error::{finite, positive};
 
 /// Physical parameters of paper A's motor and first-order gear, as given by a user (SI units).
 ///

@@ -27,9 +27,9 @@
 
 use nalgebra::SVector;
 
-use super::validate::{finite, non_negative, positive};
 use crate::PlantError;
 use crate::block::ContinuousBlock;
+use crate::error::{finite, non_negative, positive};
 
 /// Parameters of the truth model as given by a user (SI units, load-side shaft quantities).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -187,7 +187,7 @@ pub fn compare_with_printed_ap(
     a: &SMatrix<f64, 5, 5>,
     relative_tolerance: f64,
 ) -> Result<Vec<EntryComparison>, PlantError> {
-    super::validate::non_negative("relative_tolerance", relative_tolerance)?;
+    crate::error::non_negative("relative_tolerance", relative_tolerance)?;
     let mut out = Vec::new();
     for (row, printed_row) in PAPER_A_AP.iter().enumerate() {
         for (col, &printed) in printed_row.iter().enumerate() {

@@ -29,7 +29,6 @@ pub mod dc_motor;
 pub mod gear;
 pub mod linearisation;
 pub mod paper_a;
-mod validate;
 
 pub use b747::{B747Inputs, B747Lateral, LateralOutput, OutputSelection};
 pub use dc_motor::{DcMotor, DcMotorParams, DcMotorValues, OperatingPoint};
