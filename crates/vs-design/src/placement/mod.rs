@@ -51,8 +51,10 @@ pub use poles::{CONJUGATE_TOLERANCE, MULTIPLICITY_TOLERANCE};
 /// Which algorithm computes the gain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PlacementMethod {
-    /// [`PlacementMethod::ControllerHessenberg`] when rank(B) = 1, [`PlacementMethod::Robust`]
-    /// otherwise.
+    /// [`PlacementMethod::Robust`] for every rank(B). With one input the admissible subspaces
+    /// are lines, so this is the eigenvector formula `x_i ∈ ker U₁ᵀ(A − λ_i I)`, `K` from X; on
+    /// random systems it met the tolerance slightly more often than the Hessenberg form of
+    /// Ackermann's formula, and it works when a requested pole is an eigenvalue of A.
     Auto,
     /// Ackermann's formula `K = e_nᵀ 𝒞⁻¹ p(A)` with the controllability matrix 𝒞 (single input
     /// only). Refused with [`DesignError::IllConditioned`] when `cond(𝒞)` exceeds
@@ -120,7 +122,7 @@ impl PlacementOptions {
                 value: self.tolerance,
             });
         }
-        if !(self.max_condition >= 1.0) {
+        if self.max_condition.is_nan() || self.max_condition < 1.0 {
             return Err(DesignError::InvalidOption {
                 name: "max_condition",
                 requirement: "at least 1",
@@ -180,8 +182,9 @@ impl Placement {
     pub fn eigenvector_condition(&self) -> f64 {
         self.eigenvector_condition
     }
-    /// 2-norm condition number of the controllability matrix of the controllable part, for the
-    /// single-input methods (`None` for the robust method).
+    /// 2-norm condition number of the controllability matrix of the controllable part when
+    /// rank(B) = 1 (`None` otherwise). Reported for comparison; the refusal rule uses
+    /// [`Placement::eigenvector_condition`] (and, for Ackermann's formula, this figure).
     pub fn controllability_condition(&self) -> Option<f64> {
         self.controllability_condition
     }
@@ -261,7 +264,6 @@ pub fn place_poles(
     let rank_b = b_reduced.ncols();
     poles::check_multiplicity(&assigned, rank_b)?;
     let method = match (options.method, rank_b) {
-        (PlacementMethod::Auto, 1) => PlacementMethod::ControllerHessenberg,
         (PlacementMethod::Auto, _) => PlacementMethod::Robust,
         (PlacementMethod::Ackermann | PlacementMethod::ControllerHessenberg, r) if r > 1 => {
             return Err(DesignError::InvalidOption {
@@ -297,6 +299,13 @@ pub fn place_poles(
             )?,
         }
     };
+    let controllability_condition = match part.controllability_condition {
+        Some(c) => Some(c),
+        None if rank_b == 1 && n_c > 0 => {
+            Some(siso::controllability_condition(a_c, b_reduced.as_ref())?)
+        }
+        None => None,
+    };
     // K_c = V_r K̂ in the original inputs, then K = [K_c 0] Tᵀ.
     let k_c = &input_map * &part.gain;
     let t = kalman.transform();
@@ -308,7 +317,7 @@ pub fn place_poles(
         let closed_c = a_c - b_c * (&gain * t.subcols(0, n_c));
         eigenvector_condition(closed_c.as_ref())?
     };
-    if !(eigenvector_condition <= options.max_condition) {
+    if eigenvector_condition.is_nan() || eigenvector_condition > options.max_condition {
         return Err(DesignError::IllConditioned {
             what: "closed-loop eigenvector matrix",
             condition: eigenvector_condition,
@@ -328,7 +337,7 @@ pub fn place_poles(
         achieved,
         accuracy,
         eigenvector_condition,
-        controllability_condition: part.controllability_condition,
+        controllability_condition,
         method,
         sweeps: part.sweeps,
     })
@@ -343,7 +352,7 @@ fn check_spectrum(
 ) -> Result<(Vec<Complex64>, f64), DesignError> {
     let achieved = eigenvalues(closed)?;
     let accuracy = relative_spectrum_distance(&achieved, target);
-    if !(accuracy <= tolerance) {
+    if accuracy.is_nan() || accuracy > tolerance {
         return Err(DesignError::PlacementInaccurate {
             accuracy,
             tolerance,
@@ -372,7 +381,7 @@ fn eigenvector_condition(m: MatRef<'_, f64>) -> Result<f64, DesignError> {
 }
 
 /// 2-norm condition number σ_max / σ_min of a complex square matrix.
-pub(crate) fn complex_condition(m: MatRef<'_, Complex64>) -> Result<f64, DesignError> {
+fn complex_condition(m: MatRef<'_, Complex64>) -> Result<f64, DesignError> {
     let s = m
         .singular_values()
         .map_err(|_| DesignError::NoConvergence {
@@ -380,7 +389,7 @@ pub(crate) fn complex_condition(m: MatRef<'_, Complex64>) -> Result<f64, DesignE
         })?;
     let max = s.iter().copied().fold(0.0_f64, f64::max);
     let min = s.iter().copied().fold(f64::INFINITY, f64::min);
-    if !(min > 0.0) {
+    if min.is_nan() || min <= 0.0 {
         return Ok(f64::INFINITY);
     }
     Ok(max / min)

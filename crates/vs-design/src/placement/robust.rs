@@ -19,11 +19,12 @@ use faer::linalg::solvers::Solve;
 use faer::{Col, Mat, MatRef};
 use num_complex::Complex64;
 
+use super::PartialGain;
 use super::poles::{MULTIPLICITY_TOLERANCE, Slot};
-use super::{PartialGain, complex_condition};
 use crate::DesignError;
+use std::f64::consts::FRAC_1_SQRT_2;
 
-/// Relative decrease of cond(X) over one sweep below which the sweeps stop.
+/// Increase of `ln |det X|` (unit columns) over one sweep below which the sweeps stop.
 const SWEEP_IMPROVEMENT: f64 = 1e-3;
 
 /// Kautsky–Nichols–Van Dooren method 0 for (A, B), B of full column rank.
@@ -60,11 +61,21 @@ pub(super) fn knv0(
                     <= MULTIPLICITY_TOLERANCE * lambda.norm().max(mu.norm()).max(1.0)
             })
             .count();
-        let start = s.col(copies % s.ncols()).to_owned();
+        let d = s.ncols();
+        let first = copies % d;
+        // A pair starts from s₁ + i s₂ so that x and conj(x) are independent even when the
+        // subspace has a real basis (rank B = n).
+        let second = if d > 1 { (first + 1) % d } else { first };
+        let i_unit = Complex64::new(0.0, 1.0);
         for k in 0..n {
-            x[(k, col)] = start[k];
+            let v = match slot {
+                Slot::Real(_) => s[(k, first)],
+                Slot::Pair(_) if d > 1 => (s[(k, first)] + i_unit * s[(k, second)]) * FRAC_1_SQRT_2,
+                Slot::Pair(_) => s[(k, first)],
+            };
+            x[(k, col)] = v;
             if slot.size() == 2 {
-                x[(k, col + 1)] = start[k].conj();
+                x[(k, col + 1)] = v.conj();
             }
         }
         subspaces.push(s);
@@ -72,7 +83,7 @@ pub(super) fn knv0(
         col += slot.size();
     }
 
-    let mut best_condition = complex_condition(x.as_ref())?;
+    let (mut best_condition, mut log_det) = condition_and_log_det(x.as_ref())?;
     let mut best = x.clone();
     let mut sweeps = 0;
     if n > 1 {
@@ -81,24 +92,20 @@ pub(super) fn knv0(
                 update_column(&mut x, &subspaces[i], columns[i], slot);
             }
             sweeps = sweep;
-            let condition = complex_condition(x.as_ref())?;
-            let improvement = if condition < best_condition {
-                let gain = (best_condition - condition) / best_condition;
+            let (condition, new_log_det) = condition_and_log_det(x.as_ref())?;
+            if condition < best_condition {
                 best_condition = condition;
                 best.copy_from(&x);
-                gain
-            } else {
-                0.0
-            };
-            if !best_condition.is_finite() {
-                continue;
             }
-            if improvement < SWEEP_IMPROVEMENT {
+            // Method 0 raises |det X| (unit columns) at every step; stop when it levels off.
+            let progress = new_log_det - log_det;
+            log_det = new_log_det;
+            if best_condition.is_finite() && progress < SWEEP_IMPROVEMENT {
                 break;
             }
         }
     }
-    if !(best_condition <= max_condition) {
+    if best_condition.is_nan() || best_condition > max_condition {
         return Err(DesignError::IllConditioned {
             what: "eigenvector matrix of the robust method",
             condition: best_condition,
@@ -146,6 +153,20 @@ pub(super) fn knv0(
         controllability_condition: None,
         sweeps,
     })
+}
+
+/// `cond₂(X)` and `ln |det X| = Σ ln σ_i` from one set of singular values.
+fn condition_and_log_det(x: MatRef<'_, Complex64>) -> Result<(f64, f64), DesignError> {
+    let s = x
+        .singular_values()
+        .map_err(|_| DesignError::NoConvergence {
+            what: "singular value decomposition",
+        })?;
+    let max = s.iter().copied().fold(0.0_f64, f64::max);
+    let min = s.iter().copied().fold(f64::INFINITY, f64::min);
+    let condition = if min > 0.0 { max / min } else { f64::INFINITY };
+    let log_det = s.iter().map(|v| v.ln()).sum();
+    Ok((condition, log_det))
 }
 
 fn slot_value(slot: Slot) -> Complex64 {
@@ -223,7 +244,7 @@ fn update_column(x: &mut Mat<Complex64>, s: &Mat<Complex64>, c: usize, slot: Slo
         }
     };
     let norm = candidate.norm_l2();
-    if !(norm > 1e-12) {
+    if norm.is_nan() || norm <= 1e-12 {
         return;
     }
     for i in 0..n {

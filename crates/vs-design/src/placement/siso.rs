@@ -27,7 +27,7 @@ pub(super) fn ackermann(
     let n = a.nrows();
     let ctrb = krylov(a, b.col(0).iter().copied().collect());
     let condition = condition(ctrb.as_ref())?;
-    if !(condition <= max_condition) {
+    if condition.is_nan() || condition > max_condition {
         return Err(DesignError::IllConditioned {
             what: "controllability matrix",
             condition,
@@ -50,6 +50,38 @@ pub(super) fn controller_hessenberg(
     slots: &[Slot],
 ) -> Result<PartialGain, DesignError> {
     let n = a.nrows();
+    let (h, q, beta) = hessenberg_form(a, b);
+    let mut scales: Vec<f64> = (0..n.saturating_sub(1)).map(|k| h[(k + 1, k)]).collect();
+    scales.push(beta);
+    let mut e_n = vec![0.0; n];
+    e_n[n - 1] = 1.0;
+    let k_h = row_times_polynomial(e_n, h.as_ref(), slots, &scales);
+    // K = k̃ Qᵀ.
+    let k: Vec<f64> = (0..n)
+        .map(|j| (0..n).map(|i| k_h[i] * q[(j, i)]).sum())
+        .collect();
+    finish(k, Some(hessenberg_controllability_condition(&h, beta)?))
+}
+
+/// 2-norm condition number of the controllability matrix of (A, b), computed on the
+/// controller Hessenberg form (orthogonally similar, so the singular values are the same).
+pub(super) fn controllability_condition(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+) -> Result<f64, DesignError> {
+    let (h, _, beta) = hessenberg_form(a, b);
+    hessenberg_controllability_condition(&h, beta)
+}
+
+fn hessenberg_controllability_condition(h: &Mat<f64>, beta: f64) -> Result<f64, DesignError> {
+    let mut c0 = vec![0.0; h.nrows()];
+    c0[0] = beta;
+    condition(krylov(h.as_ref(), c0).as_ref())
+}
+
+/// `(H, Q, β)` with `H = QᵀAQ` upper Hessenberg and `Qᵀb = β e₁`.
+fn hessenberg_form(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> (Mat<f64>, Mat<f64>, f64) {
+    let n = a.nrows();
     let mut h = a.to_owned();
     let mut q = Mat::<f64>::identity(n, n);
     // Reflect b onto β e₁; the reflection acts on all n coordinates.
@@ -66,19 +98,7 @@ pub(super) fn controller_hessenberg(
             h[(i, k)] = 0.0;
         }
     }
-    let mut scales: Vec<f64> = (0..n.saturating_sub(1)).map(|k| h[(k + 1, k)]).collect();
-    scales.push(beta);
-    let mut e_n = vec![0.0; n];
-    e_n[n - 1] = 1.0;
-    let k_h = row_times_polynomial(e_n, h.as_ref(), slots, &scales);
-    // K = k̃ Qᵀ.
-    let k: Vec<f64> = (0..n)
-        .map(|j| (0..n).map(|i| k_h[i] * q[(j, i)]).sum())
-        .collect();
-    let mut c0 = vec![0.0; n];
-    c0[0] = beta;
-    let ctrb = krylov(h.as_ref(), c0);
-    finish(k, Some(condition(ctrb.as_ref())?))
+    (h, q, beta)
 }
 
 fn finish(k: Vec<f64>, controllability_condition: Option<f64>) -> Result<PartialGain, DesignError> {
