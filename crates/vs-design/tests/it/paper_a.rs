@@ -101,6 +101,13 @@ fn computed_c_for_poles_minus_4_and_minus_6() {
             "C[{j}] = {got}, reference {want}"
         );
     }
+    for (j, want) in reference::C11_COMPUTED.iter().enumerate() {
+        let got = surface.c11()[(0, j)];
+        assert!(
+            (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+            "C11[{j}] = {got}, reference {want}"
+        );
+    }
     // Sliding eigenvalues recomputed from the final C against numpy's.
     let want = pairs(&reference::SLIDING_REDUCED_COMPUTED);
     assert!(relative_spectrum_distance(surface.sliding().sliding_eigenvalues(), &want) < 1e-9);
@@ -123,6 +130,23 @@ fn printed_c_has_the_sliding_eigenvalues_numpy_finds() {
     let s5 = sliding_mode_analysis(am.as_ref(), bm.as_ref(), printed_c.as_ref()).unwrap();
     let want5 = pairs(&reference::SLIDING_PRINTED_C_MODEL);
     assert!(relative_spectrum_distance(s5.sliding_eigenvalues(), &want5) < 1e-9);
+
+    // And on the printed plant (A_p, B_p).
+    let ap = from_rows(
+        "A_p",
+        &[
+            &[0.0, -1.0, 0.0, 0.0, 0.0],
+            &[0.0, -11.76, 11.3, 0.0, 0.0],
+            &[0.0, -0.355, 0.0, 6.197, 27.268],
+            &[0.0, -120.0, 0.0, -133.33, -6666.66],
+            &[0.0, 0.0, 0.0, 0.0, -1.0],
+        ],
+    )
+    .unwrap();
+    let bp = from_rows("B_p", &[&[0.0], &[0.0], &[0.0], &[111.11], &[0.0]]).unwrap();
+    let sp = sliding_mode_analysis(ap.as_ref(), bp.as_ref(), printed_c.as_ref()).unwrap();
+    let want_p = pairs(&reference::SLIDING_PRINTED_C_PLANT);
+    assert!(relative_spectrum_distance(sp.sliding_eigenvalues(), &want_p) < 1e-9);
 }
 
 #[test]
