@@ -1,6 +1,6 @@
 //! The error type of the control layer.
 
-use vs_design::DesignError;
+use vs_design::{Complex64, DesignError};
 use vs_plant::PlantError;
 
 /// What can go wrong when designing or building a controller.
@@ -49,6 +49,48 @@ pub enum ControlError {
     InputUncertaintyTooLarge {
         /// The computed β.
         beta: f64,
+    },
+    /// Paper B's Assumption 2.1 i) fails: `CB` is singular, so the output cannot be driven
+    /// by the input directly and no sliding motion on `y = 0` exists.
+    #[error("Assumption 2.1 i) fails: det(CB) = 0 (reciprocal condition {rcond:.3e})")]
+    SingularOutputInputMatrix {
+        /// Reciprocal condition number of CB.
+        rcond: f64,
+    },
+    /// Paper B's Assumption 2.1 ii) fails: an invariant zero of (A, B, C) has a non-negative
+    /// real part, so the motion on `y = 0` is not stable.
+    #[error("Assumption 2.1 ii) fails: invariant zero {zero} has a non-negative real part")]
+    NonMinimumPhase {
+        /// The offending invariant zero.
+        zero: Complex64,
+        /// Every invariant zero found.
+        zeros: Vec<Complex64>,
+    },
+    /// The matrix completing C to a state transformation `[N; C]` makes it singular.
+    #[error("the complement N and C do not form an invertible transformation (rcond {rcond:.3e})")]
+    SingularTransformation {
+        /// Reciprocal condition number of `[N; C]`.
+        rcond: f64,
+    },
+    /// A hysteresis element lacks what a law needs (e.g. the corners of a bounded loop).
+    #[error("{role} hysteresis of channel {channel} is unsupported: {reason}")]
+    UnsupportedHysteresis {
+        /// `"actuator"` or `"sensor"`.
+        role: &'static str,
+        /// The channel index.
+        channel: usize,
+        /// Why.
+        reason: &'static str,
+    },
+    /// A list has the wrong length (one entry per channel is expected).
+    #[error("{what} has {found} entries, {expected} expected")]
+    ChannelCountMismatch {
+        /// Which list.
+        what: &'static str,
+        /// Entries required.
+        expected: usize,
+        /// Entries given.
+        found: usize,
     },
     /// An error of the design layer (dimensions, singular CB, placement, …).
     #[error(transparent)]

@@ -1,0 +1,115 @@
+//! The per-channel hysteresis data the run-time laws carry: the nominal sensor inverse with
+//! its guaranteed error bound (Assumption 2.3 ii)), and the actuator's nominal element and
+//! guaranteed envelopes (Assumption 2.3 i)).
+
+use vs_plant::block::ScalarElement;
+use vs_plant::nonlinear::{Hysteresis, Parameter, ParameterBox, SensorInverse};
+
+use super::envelope::HysteresisEnvelope;
+use crate::ControlError;
+
+/// A sensor channel: `ŷ = f̂_y⁻¹(y_m)` (mid-curve of the nominal loop) and a bound
+/// `|y − ŷ| ≤ δ̄_y(y_m)` valid for every parameter set of the box and every state of the loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorChannel {
+    inverse: SensorInverse,
+    envelope: HysteresisEnvelope,
+}
+
+impl SensorChannel {
+    /// Builds the channel from the sensor's parameter box.
+    ///
+    /// # Errors
+    /// [`ControlError::UnsupportedHysteresis`] when a slope of the box (m_t or m_b at its
+    /// lowest) is zero: the measured output would then stop moving while y moves, and the
+    /// reaching argument `y_m ẏ_m = y_m f_y' ẏ` needs `f_y' > 0`;
+    /// [`ControlError::Plant`] when the nominal mid-curve is not strictly increasing.
+    pub fn new(parameters: ParameterBox, channel: usize) -> Result<Self, ControlError> {
+        for p in [Parameter::MT, Parameter::MB] {
+            let k = parameters.nominal().coefficients();
+            let lowest = k.map_or(0.0, |k| k.get(p)) - parameters.radius(p);
+            if lowest <= 0.0 {
+                return Err(ControlError::UnsupportedHysteresis {
+                    role: "sensor",
+                    channel,
+                    reason: "m_t and m_b must stay positive over the box (strictly increasing sensor)",
+                });
+            }
+        }
+        Ok(Self {
+            inverse: SensorInverse::new(parameters.nominal())?,
+            envelope: HysteresisEnvelope::new(parameters, "sensor", channel)?,
+        })
+    }
+
+    /// `(ŷ, δ̄_y(y_m))`. The bound is the larger distance from ŷ to the ends of the slice of
+    /// outputs consistent with `y_m` over the box; if the slice cannot be bracketed (an
+    /// astronomically large reading) the bound is infinite.
+    #[inline]
+    pub fn estimate(&self, y_m: f64) -> (f64, f64) {
+        let estimate = self.inverse.estimate(y_m).estimate;
+        let bound = match self.envelope.inputs_consistent_with(y_m) {
+            Some((lo, hi)) => (estimate - lo).max(hi - estimate).max(0.0),
+            None => f64::INFINITY,
+        };
+        (estimate, bound)
+    }
+
+    /// `sup δ̄_y(y_m)` over `samples` readings in `[−range, range]` (with 0).
+    pub fn largest_bound(&self, range: f64, samples: usize) -> f64 {
+        let n = samples.max(2);
+        (0..n)
+            .map(|k| -range + 2.0 * range * k as f64 / (n - 1) as f64)
+            .chain([0.0])
+            .map(|y| self.estimate(y).1)
+            .fold(0.0, f64::max)
+    }
+
+    /// The guaranteed envelopes of the sensor loop.
+    pub fn envelope(&self) -> &HysteresisEnvelope {
+        &self.envelope
+    }
+}
+
+/// An actuator channel: the nominal element `f̂_u` (with its own memory, driven by the same
+/// commands as the true one) and the guaranteed envelopes of the uncertain loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActuatorChannel {
+    nominal: Hysteresis,
+    envelope: HysteresisEnvelope,
+}
+
+impl ActuatorChannel {
+    /// Builds the channel; the nominal element starts at input `v0` and output `u0`.
+    ///
+    /// # Errors
+    /// [`ControlError::Plant`] when `u0` is outside the nominal loop at `v0`; the errors of
+    /// [`HysteresisEnvelope::new`].
+    pub fn new(
+        parameters: ParameterBox,
+        channel: usize,
+        initial_input: f64,
+        initial_output: f64,
+    ) -> Result<Self, ControlError> {
+        Ok(Self {
+            nominal: Hysteresis::new(*parameters.nominal(), initial_input, initial_output)?,
+            envelope: HysteresisEnvelope::new(parameters, "actuator", channel)?,
+        })
+    }
+
+    /// Steps the nominal element with the command and returns `û = f̂_u(v)`.
+    #[inline]
+    pub fn nominal_step(&mut self, v: f64) -> f64 {
+        self.nominal.step(v)
+    }
+
+    /// Returns the nominal element to its initial state.
+    pub fn reset(&mut self) {
+        self.nominal.reset();
+    }
+
+    /// The guaranteed envelopes.
+    pub fn envelope(&self) -> &HysteresisEnvelope {
+        &self.envelope
+    }
+}

@@ -1,0 +1,430 @@
+//! The design of paper B's controllers: from the plant in output coordinates, an observer
+//! gain and the parameter boxes of the sensor (and actuator) hysteresis to the run-time
+//! controllers of Theorem 4.1, Theorem 5.1 and Theorem 5.2, with the worst-case figures the
+//! laws rest on (`sup δ̄_y`, `δ̄_u`, ε0, `M_y`, `M_u`).
+
+use faer::Mat;
+use nalgebra::{SMatrix, SVector};
+use vs_design::dense::{inverse, to_static};
+use vs_design::expm::zoh_discretise;
+use vs_plant::nonlinear::ParameterBox;
+
+use super::channels::{ActuatorChannel, SensorChannel};
+use super::coordinates::OutputCoordinates;
+use super::mimo::MimoHysteresisLaw;
+use super::observer::{ObserverInfluence, ReducedOrderObserver};
+use super::plant_check::MIN_RCOND_CB;
+use super::runtime::{ObserverMatrices, OutputZeroingController};
+use super::sensor_only::SensorOnlyLaw;
+use super::siso::SisoHysteresisLaw;
+use crate::ControlError;
+use crate::model_following::SwitchingFunction;
+
+/// Options of the output-zeroing design, with documented defaults.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OutputZeroingOptions {
+    /// `sign` or the boundary layer `sat(y_m/φ)`. Default `sign`.
+    pub switching: SwitchingFunction,
+    /// γ ≥ 1 of Γ = γ I. Default 1.
+    pub gamma: f64,
+    /// Reaching margin η > 0: `sgn(y_m,i) ẏ_i ≤ −η` outside the layer. Default 0.01.
+    pub eta: f64,
+    /// Range `|y_m| ≤ Y` of the measured outputs over which `sup δ̄_y` is taken (the bound
+    /// of the forced response `A21 φ_y`). Default 1.
+    pub output_range: f64,
+    /// Range `|v| ≤ V` of the commands over which the actuator width `δ̄_u` is taken.
+    /// Default 2.
+    pub command_range: f64,
+    /// Bound `‖x1(0)‖₂ ≤ r0` of Assumption 2.2 (with the estimate started at x̂1(0) = 0).
+    /// Default 1.
+    pub initial_state_bound: f64,
+    /// Grid points for the suprema over the ranges. Default 401.
+    pub range_samples: usize,
+    /// Relative margin added to the numerical influence integrals. Default 0.01.
+    pub influence_margin: f64,
+}
+
+impl Default for OutputZeroingOptions {
+    /// `sign`, γ = 1, η = 0.01, Y = 1, V = 2, r0 = 1, 401 samples, 1 % margin.
+    fn default() -> Self {
+        Self {
+            switching: SwitchingFunction::Sign,
+            gamma: 1.0,
+            eta: 0.01,
+            output_range: 1.0,
+            command_range: 2.0,
+            initial_state_bound: 1.0,
+            range_samples: 401,
+            influence_margin: 0.01,
+        }
+    }
+}
+
+impl OutputZeroingOptions {
+    fn validate(&self) -> Result<(), ControlError> {
+        self.switching.validate()?;
+        let checks: [(&'static str, f64, bool, &'static str); 6] = [
+            (
+                "gamma",
+                self.gamma,
+                self.gamma >= 1.0,
+                "finite and at least 1",
+            ),
+            ("eta", self.eta, self.eta > 0.0, "finite and positive"),
+            (
+                "output_range",
+                self.output_range,
+                self.output_range > 0.0,
+                "finite and positive",
+            ),
+            (
+                "command_range",
+                self.command_range,
+                self.command_range > 0.0,
+                "finite and positive",
+            ),
+            (
+                "initial_state_bound",
+                self.initial_state_bound,
+                self.initial_state_bound >= 0.0,
+                "finite and non-negative",
+            ),
+            (
+                "influence_margin",
+                self.influence_margin,
+                self.influence_margin >= 0.0,
+                "finite and non-negative",
+            ),
+        ];
+        for (name, value, ok, requirement) in checks {
+            if !(value.is_finite() && ok) {
+                return Err(ControlError::InvalidParameter {
+                    name,
+                    value,
+                    requirement,
+                });
+            }
+        }
+        if self.range_samples < 2 {
+            return Err(ControlError::InvalidParameter {
+                name: "range_samples",
+                value: self.range_samples as f64,
+                requirement: "at least 2",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Everything the three laws need, with the worst-case figures.
+#[derive(Debug, Clone)]
+pub struct OutputZeroingDesign {
+    coords: OutputCoordinates,
+    observer: ReducedOrderObserver,
+    influence: ObserverInfluence,
+    sensors: Vec<SensorChannel>,
+    actuators: Option<Vec<ParameterBox>>,
+    sensor_bound: Vec<f64>,
+    actuator_width: Vec<f64>,
+    initial_error_bound: f64,
+    options: OutputZeroingOptions,
+}
+
+/// Designs the controllers. `sensors` holds one box per output; `actuators` one per input,
+/// or `None` when the actuators are ideal (Theorem 4.1).
+///
+/// # Errors
+/// [`ControlError::InvalidParameter`] for bad options; [`ControlError::ChannelCountMismatch`]
+/// when a list does not have one box per channel; the errors of [`SensorChannel::new`] and
+/// of the envelopes; [`ControlError::Design`] if the influence integrals fail.
+pub fn design_output_zeroing(
+    coords: OutputCoordinates,
+    observer: ReducedOrderObserver,
+    sensors: &[ParameterBox],
+    actuators: Option<&[ParameterBox]>,
+    options: &OutputZeroingOptions,
+) -> Result<OutputZeroingDesign, ControlError> {
+    options.validate()?;
+    let m = coords.n_outputs();
+    let count = |what, found: usize| {
+        if found == m {
+            Ok(())
+        } else {
+            Err(ControlError::ChannelCountMismatch {
+                what,
+                expected: m,
+                found,
+            })
+        }
+    };
+    count("sensor boxes", sensors.len())?;
+    if let Some(a) = actuators {
+        count("actuator boxes", a.len())?;
+    }
+    let sensors = sensors
+        .iter()
+        .enumerate()
+        .map(|(i, b)| SensorChannel::new(*b, i))
+        .collect::<Result<Vec<_>, _>>()?;
+    let sensor_bound: Vec<f64> = sensors
+        .iter()
+        .map(|s| s.largest_bound(options.output_range, options.range_samples))
+        .collect();
+    let actuator_width = match actuators {
+        None => vec![0.0; m],
+        Some(list) => list
+            .iter()
+            .enumerate()
+            .map(|(i, b)| {
+                let env = super::envelope::HysteresisEnvelope::new(*b, "actuator", i)?;
+                Ok(env.largest_width(options.command_range, options.range_samples))
+            })
+            .collect::<Result<Vec<_>, ControlError>>()?,
+    };
+    let influence = observer.influence()?;
+    let l_norm = observer.gain().norm_l2();
+    let dy_norm = sensor_bound.iter().map(|d| d * d).sum::<f64>().sqrt();
+    Ok(OutputZeroingDesign {
+        initial_error_bound: options.initial_state_bound + l_norm * dy_norm,
+        coords,
+        observer,
+        influence,
+        sensors,
+        actuators: actuators.map(<[ParameterBox]>::to_vec),
+        sensor_bound,
+        actuator_width,
+        options: *options,
+    })
+}
+
+impl OutputZeroingDesign {
+    /// The plant in output coordinates.
+    pub fn coordinates(&self) -> &OutputCoordinates {
+        &self.coords
+    }
+    /// The observer.
+    pub fn observer(&self) -> &ReducedOrderObserver {
+        &self.observer
+    }
+    /// The influence integrals of the error system.
+    pub fn influence(&self) -> &ObserverInfluence {
+        &self.influence
+    }
+    /// `sup δ̄_y,j` over `|y_m| ≤ Y`, per output.
+    pub fn sensor_error_bound(&self) -> &[f64] {
+        &self.sensor_bound
+    }
+    /// `δ̄_u,j`, the largest vertical width of each uncertain actuator loop over `|v| ≤ V`
+    /// (zero without actuator hysteresis).
+    pub fn actuator_error_bound(&self) -> &[f64] {
+        &self.actuator_width
+    }
+    /// ε0 ≥ ‖e(0)‖₂ = ‖x1(0) + L δ_y(0)‖₂.
+    pub fn initial_error_bound(&self) -> f64 {
+        self.initial_error_bound
+    }
+    /// The options.
+    pub fn options(&self) -> &OutputZeroingOptions {
+        &self.options
+    }
+
+    /// The forced part of Ψ, `(1 + margin)(G_y sup δ̄_y + G_u δ̄_u)`, per output.
+    pub fn forced_bound(&self) -> Vec<f64> {
+        let g_y = &self.influence.output_from_sensor;
+        let g_u = &self.influence.output_from_actuator;
+        let m = self.sensor_bound.len();
+        (0..m)
+            .map(|i| {
+                let s: f64 = (0..m)
+                    .map(|j| {
+                        g_y[(i, j)] * self.sensor_bound[j] + g_u[(i, j)] * self.actuator_width[j]
+                    })
+                    .sum();
+                (1.0 + self.options.influence_margin) * s
+            })
+            .collect()
+    }
+
+    fn matrices<const K: usize, const M: usize>(
+        &self,
+        sample_period: f64,
+    ) -> Result<ObserverMatrices<K, M>, ControlError> {
+        if !(sample_period.is_finite() && sample_period > 0.0) {
+            return Err(ControlError::InvalidParameter {
+                name: "sample_period",
+                value: sample_period,
+                requirement: "finite and positive",
+            });
+        }
+        let obs = &self.observer;
+        let m = self.coords.n_outputs();
+        let inputs = Mat::from_fn(obs.b_y().nrows(), 2 * m, |i, j| {
+            if j < m {
+                obs.b_y()[(i, j)]
+            } else {
+                obs.b_u()[(i, j - m)]
+            }
+        });
+        let (phi, gamma) = zoh_discretise(obs.a_l(), inputs.as_ref(), sample_period)?;
+        let gamma_y = gamma.as_ref().subcols(0, m).to_owned();
+        let gamma_u = gamma.as_ref().subcols(m, m).to_owned();
+        let a22_l = self.coords.a22() - self.coords.a21() * obs.gain();
+        let lambda = Mat::from_fn(m, m, |i, j| a22_l[(i, j)].abs());
+        let forced = self.forced_bound();
+        Ok(ObserverMatrices {
+            phi: to_static("Φ", phi.as_ref())?,
+            gamma_y: to_static("Γ_y", gamma_y.as_ref())?,
+            gamma_u: to_static("Γ_u", gamma_u.as_ref())?,
+            gain: to_static("L", obs.gain())?,
+            a21: to_static("A21", self.coords.a21())?,
+            a22_minus_a21_l: to_static("A22 − A21 L", a22_l.as_ref())?,
+            lambda: to_static("Λ", lambda.as_ref())?,
+            forced_bound: SVector::<f64, M>::from_fn(|i, _| forced[i]),
+            initial_error_bound: self.initial_error_bound,
+            initial_estimate: SVector::zeros(),
+        })
+    }
+
+    fn sensor_array<const M: usize>(&self) -> Result<[SensorChannel; M], ControlError> {
+        <[SensorChannel; M]>::try_from(self.sensors.as_slice()).map_err(|_| {
+            ControlError::ChannelCountMismatch {
+                what: "sensor channels (const M)",
+                expected: self.sensors.len(),
+                found: M,
+            }
+        })
+    }
+
+    fn b2_static<const M: usize>(
+        &self,
+    ) -> Result<(SMatrix<f64, M, M>, SMatrix<f64, M, M>), ControlError> {
+        let inv = inverse("B2", self.coords.b2(), MIN_RCOND_CB)?;
+        Ok((
+            to_static("B2", self.coords.b2())?,
+            to_static("B2⁻¹", inv.as_ref())?,
+        ))
+    }
+
+    /// The controller of Theorem 4.1 (ideal actuators, v = u), `K = n − m`.
+    ///
+    /// # Errors
+    /// [`ControlError::ChannelCountMismatch`] when the design has actuator boxes (Theorem 4.1
+    /// assumes none) or M differs; [`ControlError::InvalidParameter`] for a bad period;
+    /// dimension errors for a K that is not n − m.
+    pub fn sensor_only_controller<const K: usize, const M: usize>(
+        &self,
+        sample_period: f64,
+    ) -> Result<OutputZeroingController<K, M, SensorOnlyLaw<M>>, ControlError> {
+        if let Some(a) = &self.actuators {
+            return Err(ControlError::ChannelCountMismatch {
+                what: "actuator boxes (Theorem 4.1 assumes ideal actuators)",
+                expected: 0,
+                found: a.len(),
+            });
+        }
+        let (_, b2_inv) = self.b2_static::<M>()?;
+        let law = SensorOnlyLaw::new(
+            b2_inv,
+            self.options.gamma,
+            self.options.eta,
+            self.options.switching,
+        );
+        Ok(OutputZeroingController::from_parts(
+            self.matrices(sample_period)?,
+            self.sensor_array()?,
+            law,
+            sample_period,
+        ))
+    }
+
+    fn actuator_channels<const M: usize>(
+        &self,
+        initial: [(f64, f64); M],
+    ) -> Result<[ActuatorChannel; M], ControlError> {
+        let boxes = self
+            .actuators
+            .as_deref()
+            .ok_or(ControlError::ChannelCountMismatch {
+                what: "actuator boxes (Theorems 5.1 and 5.2 need them)",
+                expected: M,
+                found: 0,
+            })?;
+        if boxes.len() != M {
+            return Err(ControlError::ChannelCountMismatch {
+                what: "actuator channels (const M)",
+                expected: boxes.len(),
+                found: M,
+            });
+        }
+        let list = boxes
+            .iter()
+            .zip(initial)
+            .enumerate()
+            .map(|(i, (b, (v0, u0)))| ActuatorChannel::new(*b, i, v0, u0))
+            .collect::<Result<Vec<_>, _>>()?;
+        <[ActuatorChannel; M]>::try_from(list).map_err(|_| ControlError::ChannelCountMismatch {
+            what: "actuator channels",
+            expected: M,
+            found: boxes.len(),
+        })
+    }
+
+    /// The controller of Theorem 5.1 (SISO), with the nominal actuator element started at
+    /// `(v0, u0)` (the true actuator's initial state is unknown to the controller; only the
+    /// nominal model's is chosen here).
+    ///
+    /// # Errors
+    /// As [`OutputZeroingDesign::sensor_only_controller`], with
+    /// [`ControlError::ChannelCountMismatch`] when there are no actuator boxes or m ≠ 1, and
+    /// [`ControlError::Plant`] for an initial output outside the nominal loop.
+    pub fn siso_controller<const K: usize>(
+        &self,
+        sample_period: f64,
+        initial_actuator: (f64, f64),
+    ) -> Result<OutputZeroingController<K, 1, SisoHysteresisLaw>, ControlError> {
+        let [actuator] = self.actuator_channels::<1>([initial_actuator])?;
+        let (b2, _) = self.b2_static::<1>()?;
+        let law = SisoHysteresisLaw::new(
+            actuator,
+            b2[(0, 0)],
+            self.options.gamma,
+            self.options.eta,
+            self.options.switching,
+        );
+        Ok(OutputZeroingController::from_parts(
+            self.matrices(sample_period)?,
+            self.sensor_array()?,
+            law,
+            sample_period,
+        ))
+    }
+
+    /// The controller of Theorem 5.2 (square MIMO), nominal actuators started at `initial`.
+    ///
+    /// # Errors
+    /// As [`OutputZeroingDesign::siso_controller`].
+    pub fn mimo_controller<const K: usize, const M: usize>(
+        &self,
+        sample_period: f64,
+        initial_actuators: [(f64, f64); M],
+    ) -> Result<OutputZeroingController<K, M, MimoHysteresisLaw<M>>, ControlError> {
+        let actuators = self.actuator_channels::<M>(initial_actuators)?;
+        let (b2, b2_inv) = self.b2_static::<M>()?;
+        let widths = SVector::<f64, M>::from_fn(|j, _| self.actuator_width[j]);
+        let law = MimoHysteresisLaw::new(
+            actuators,
+            b2,
+            b2_inv,
+            widths,
+            self.options.gamma,
+            self.options.eta,
+            self.options.switching,
+        );
+        Ok(OutputZeroingController::from_parts(
+            self.matrices(sample_period)?,
+            self.sensor_array()?,
+            law,
+            sample_period,
+        ))
+    }
+}

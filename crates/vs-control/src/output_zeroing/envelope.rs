@@ -1,0 +1,497 @@
+//! Guaranteed envelopes of an uncertain hysteresis over its parameter box (Assumption 2.3),
+//! and the guaranteed inverses that laws (10) and Theorem 5.2 need.
+//!
+//! For every parameter set p in the box and every input v, the output u of the element obeys
+//! `F_asc,p(v) ≤ u ≤ F_desc,p(v)` (the state never leaves the loop). `F_asc,p` runs along
+//! I, B, R, S and changes branch at the corners `v_bl,p`, `v_br,p`, `v_tr,p`; `F_desc,p`
+//! along I, L, T, S with corners `v_bl,p`, `v_tl,p`, `v_tr,p`. Each corner abscissa is a
+//! linear-fractional function of each of its four parameters separately, hence monotone in
+//! each, so its range over the box is spanned by the 16 vertices of its parameters; a branch
+//! is *possibly active* at v when v lies in the range where some p puts it on the boundary.
+//! With the sound branch bounds `|f_b,p(v) − f̂_b(v)| ≤ δ̄_b(v)` of
+//! [`ParameterBox::deviation_bound`],
+//!
+//! ```text
+//! L(v) = min over ascending branches b possibly active at v of  f̂_b(v) − δ̄_b(v)  ≤ F_asc,p(v),
+//! U(v) = max over descending branches b possibly active at v of f̂_b(v) + δ̄_b(v) ≥ F_desc,p(v),
+//! ```
+//!
+//! for every p in the box. Between consecutive corner-range ends the active set is fixed and
+//! L, U are nondecreasing (every branch's slope exceeds its slope uncertainty), so the
+//! inverses below are found region by region by bisection. Choosing v with `L(v) ≥ ū`
+//! guarantees `u ≥ ū` whatever the parameters and the state of the loop: this is the
+//! "branch the actuator output is guaranteed to be on" of law (10), with the margins (9)
+//! carried by δ̄_b (derivation: `docs/derivations/paper-b-control-laws.md`, section 5).
+
+use vs_plant::nonlinear::{Branch, HysteresisCoefficients, Parameter, ParameterBox};
+
+use crate::ControlError;
+
+/// Bisection steps per region: 2⁻¹⁰⁰ of the bracket is below the resolution of f64.
+const BISECTION_STEPS: usize = 100;
+/// Doublings of an unbounded bracket before giving up.
+const BRACKET_DOUBLINGS: usize = 80;
+
+/// Which boundary an envelope bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Side {
+    Ascending,
+    Descending,
+}
+
+/// The range of one corner abscissa over the box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Range {
+    lo: f64,
+    hi: f64,
+}
+
+/// The guaranteed envelopes `L ≤ F_asc,p`, `U ≥ F_desc,p` of an uncertain hysteresis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HysteresisEnvelope {
+    parameters: ParameterBox,
+    bottom_left: Range,
+    bottom_right: Range,
+    top_right: Range,
+    top_left: Range,
+    /// Sorted ends of the corner ranges relevant to each side.
+    ascending_breaks: [f64; 6],
+    descending_breaks: [f64; 6],
+}
+
+fn corner_range(
+    parameters: &ParameterBox,
+    which: [Parameter; 4],
+    corner: fn(&HysteresisCoefficients) -> f64,
+) -> Option<Range> {
+    let nominal = parameters.nominal().coefficients()?;
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for vertex in 0..16_u32 {
+        let mut k = nominal;
+        for (bit, &p) in which.iter().enumerate() {
+            let sign = if vertex & (1 << bit) == 0 { -1.0 } else { 1.0 };
+            k = k.with(p, nominal.get(p) + sign * parameters.radius(p));
+        }
+        let v = corner(&k);
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    // Rounding margin of the corner formula.
+    let margin = 16.0 * f64::EPSILON * lo.abs().max(hi.abs()).max(1.0);
+    Some(Range {
+        lo: lo - margin,
+        hi: hi + margin,
+    })
+}
+
+fn sorted(values: [f64; 6]) -> [f64; 6] {
+    let mut v = values;
+    v.sort_by(f64::total_cmp);
+    v
+}
+
+impl HysteresisEnvelope {
+    /// The envelopes of `parameters`. `role` and `channel` only label the error.
+    ///
+    /// # Errors
+    /// [`ControlError::UnsupportedHysteresis`] if the nominal set has no corners (a box is
+    /// always built from finite coefficients, so this does not happen in practice).
+    pub fn new(
+        parameters: ParameterBox,
+        role: &'static str,
+        channel: usize,
+    ) -> Result<Self, ControlError> {
+        use Parameter::*;
+        let unsupported = || ControlError::UnsupportedHysteresis {
+            role,
+            channel,
+            reason: "the loop has no corners (backlash case); give finite top and bottom lines",
+        };
+        let bl = corner_range(&parameters, [CL, CB, ML, MB], |k| k.bottom_left().v)
+            .ok_or_else(unsupported)?;
+        let br = corner_range(&parameters, [CR, CB, MR, MB], |k| k.bottom_right().v)
+            .ok_or_else(unsupported)?;
+        let tr = corner_range(&parameters, [CR, CT, MR, MT], |k| k.top_right().v)
+            .ok_or_else(unsupported)?;
+        let tl = corner_range(&parameters, [CL, CT, ML, MT], |k| k.top_left().v)
+            .ok_or_else(unsupported)?;
+        Ok(Self {
+            parameters,
+            bottom_left: bl,
+            bottom_right: br,
+            top_right: tr,
+            top_left: tl,
+            ascending_breaks: sorted([bl.lo, bl.hi, br.lo, br.hi, tr.lo, tr.hi]),
+            descending_breaks: sorted([bl.lo, bl.hi, tl.lo, tl.hi, tr.lo, tr.hi]),
+        })
+    }
+
+    /// The parameter box.
+    pub fn parameters(&self) -> &ParameterBox {
+        &self.parameters
+    }
+
+    /// The range over the box of the abscissae of `[P_tl, P_br, P_tr, P_bl]`, the extremal
+    /// points `v1 … v4` of law (10), as `(lowest, highest)` pairs.
+    pub fn extremal_point_ranges(&self) -> [(f64, f64); 4] {
+        [
+            self.top_left,
+            self.bottom_right,
+            self.top_right,
+            self.bottom_left,
+        ]
+        .map(|r| (r.lo, r.hi))
+    }
+
+    /// Whether branch `b` of `side` may be on the boundary at some v of the open region
+    /// `(a, z)` between consecutive breaks (the region is identified by a point inside it).
+    fn active(&self, side: Side, branch: Branch, v: f64) -> bool {
+        let (bl, br, tr, tl) = (
+            self.bottom_left,
+            self.bottom_right,
+            self.top_right,
+            self.top_left,
+        );
+        match (side, branch) {
+            (_, Branch::Inferior) => v <= bl.hi,
+            (_, Branch::Superior) => v >= tr.lo,
+            (Side::Ascending, Branch::Bottom) => v >= bl.lo && v <= br.hi,
+            (Side::Ascending, Branch::Right) => v >= br.lo && v <= tr.hi,
+            (Side::Descending, Branch::Left) => v >= bl.lo && v <= tl.hi,
+            (Side::Descending, Branch::Top) => v >= tl.lo && v <= tr.hi,
+            _ => false,
+        }
+    }
+
+    /// The envelope of `side` at `v`, with the active set of the region containing `probe`.
+    fn envelope_in(&self, side: Side, probe: f64, v: f64) -> f64 {
+        let branches: [Branch; 4] = match side {
+            Side::Ascending => [
+                Branch::Inferior,
+                Branch::Bottom,
+                Branch::Right,
+                Branch::Superior,
+            ],
+            Side::Descending => [
+                Branch::Inferior,
+                Branch::Left,
+                Branch::Top,
+                Branch::Superior,
+            ],
+        };
+        let mut value = match side {
+            Side::Ascending => f64::INFINITY,
+            Side::Descending => f64::NEG_INFINITY,
+        };
+        for b in branches {
+            if !self.active(side, b, probe) {
+                continue;
+            }
+            let nominal = self.parameters.nominal_branch(b, v);
+            let radius = self.parameters.deviation_bound(b, v);
+            value = match side {
+                Side::Ascending => value.min(nominal - radius),
+                Side::Descending => value.max(nominal + radius),
+            };
+        }
+        value
+    }
+
+    /// `L(v)`: a lower bound of `F_asc,p(v)` for every p in the box (at a corner-range end
+    /// the branches of both neighbouring regions count).
+    pub fn lower(&self, v: f64) -> f64 {
+        self.pointwise(Side::Ascending, v)
+    }
+
+    /// `U(v)`: an upper bound of `F_desc,p(v)` for every p in the box.
+    pub fn upper(&self, v: f64) -> f64 {
+        self.pointwise(Side::Descending, v)
+    }
+
+    fn pointwise(&self, side: Side, v: f64) -> f64 {
+        let eps = 1e-12 * v.abs().max(1.0);
+        let (a, b) = (
+            self.envelope_in(side, v - eps, v),
+            self.envelope_in(side, v + eps, v),
+        );
+        match side {
+            Side::Ascending => a.min(b),
+            Side::Descending => a.max(b),
+        }
+    }
+
+    fn regions(&self, side: Side) -> [(f64, f64); 7] {
+        let b = match side {
+            Side::Ascending => self.ascending_breaks,
+            Side::Descending => self.descending_breaks,
+        };
+        [
+            (f64::NEG_INFINITY, b[0]),
+            (b[0], b[1]),
+            (b[1], b[2]),
+            (b[2], b[3]),
+            (b[3], b[4]),
+            (b[4], b[5]),
+            (b[5], f64::INFINITY),
+        ]
+    }
+
+    /// The smallest v at which the envelope of `side` reaches `target` (scanning regions
+    /// left to right), or `None` if no bracket reaches it.
+    fn first_at_least(&self, side: Side, target: f64) -> Option<f64> {
+        for (a, z) in self.regions(side) {
+            if a >= z {
+                continue;
+            }
+            let probe = interior(a, z);
+            let g = |v: f64| self.envelope_in(side, probe, v);
+            let z_eval = if z.is_finite() {
+                z
+            } else {
+                expand(a.max(-1.0), 1.0, |v| g(v) >= target)?
+            };
+            if g(z_eval) < target {
+                continue;
+            }
+            let a_eval = if a.is_finite() {
+                a
+            } else {
+                expand(z_eval.min(1.0), -1.0, |v| g(v) < target)?
+            };
+            if g(a_eval) >= target {
+                return Some(a_eval);
+            }
+            return Some(bisect(a_eval, z_eval, |v| g(v) >= target));
+        }
+        None
+    }
+
+    /// The largest v at which the envelope of `side` is at most `target` (scanning regions
+    /// right to left), or `None`.
+    fn last_at_most(&self, side: Side, target: f64) -> Option<f64> {
+        for (a, z) in self.regions(side).into_iter().rev() {
+            if a >= z {
+                continue;
+            }
+            let probe = interior(a, z);
+            let g = |v: f64| self.envelope_in(side, probe, v);
+            let a_eval = if a.is_finite() {
+                a
+            } else {
+                expand(z.min(1.0), -1.0, |v| g(v) <= target)?
+            };
+            if g(a_eval) > target {
+                continue;
+            }
+            let z_eval = if z.is_finite() {
+                z
+            } else {
+                expand(a_eval.max(-1.0), 1.0, |v| g(v) > target)?
+            };
+            if g(z_eval) <= target {
+                return Some(z_eval);
+            }
+            // Largest v with g(v) ≤ target: the bisection keeps `ok(lo)`.
+            let mut lo = a_eval;
+            let mut hi = z_eval;
+            for _ in 0..BISECTION_STEPS {
+                let mid = 0.5 * (lo + hi);
+                if g(mid) <= target {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            return Some(lo);
+        }
+        None
+    }
+
+    /// The smallest input v with `L(v) ≥ target`: from any state of the loop and for every
+    /// parameter set in the box, holding the input at v gives `u ≥ target`.
+    pub fn input_guaranteeing_at_least(&self, target: f64) -> Option<f64> {
+        self.first_at_least(Side::Ascending, target)
+    }
+
+    /// The largest input v with `U(v) ≤ target`: holding it gives `u ≤ target`.
+    pub fn input_guaranteeing_at_most(&self, target: f64) -> Option<f64> {
+        self.last_at_most(Side::Descending, target)
+    }
+
+    /// The slice of inputs consistent with an output `w` (a sensor reading): every y with
+    /// `F_asc,p(y) ≤ w ≤ F_desc,p(y)` for some p lies in the returned `[lowest, highest]`
+    /// (lowest: first y with `U(y) ≥ w`; highest: last y with `L(y) ≤ w`).
+    pub fn inputs_consistent_with(&self, w: f64) -> Option<(f64, f64)> {
+        let lowest = self.first_at_least(Side::Descending, w)?;
+        let highest = self.last_at_most(Side::Ascending, w)?;
+        Some((lowest, highest))
+    }
+
+    /// `sup (U − L)` over a grid of `samples` points on `[−range, range]` plus every corner
+    /// range end inside it: the largest vertical width of the uncertain loop, which bounds
+    /// `|u − û|` between the true element and the nominal one driven by the same input.
+    pub fn largest_width(&self, range: f64, samples: usize) -> f64 {
+        let n = samples.max(2);
+        let grid = (0..n).map(|k| -range + 2.0 * range * k as f64 / (n - 1) as f64);
+        let breaks = self
+            .ascending_breaks
+            .into_iter()
+            .chain(self.descending_breaks);
+        grid.chain(breaks.filter(|b| b.abs() <= range))
+            .map(|v| self.upper(v) - self.lower(v))
+            .fold(0.0, f64::max)
+    }
+}
+
+fn interior(a: f64, z: f64) -> f64 {
+    match (a.is_finite(), z.is_finite()) {
+        (true, true) => 0.5 * (a + z),
+        (false, true) => z - 1.0,
+        (true, false) => a + 1.0,
+        (false, false) => 0.0,
+    }
+}
+
+/// Moves from `start` in `direction` with doubling steps until `done`, returning that point.
+fn expand(start: f64, direction: f64, done: impl Fn(f64) -> bool) -> Option<f64> {
+    let mut step = 1.0;
+    let mut v = start;
+    for _ in 0..BRACKET_DOUBLINGS {
+        if done(v) {
+            return Some(v);
+        }
+        v = start + direction * step;
+        step *= 2.0;
+    }
+    None
+}
+
+/// The smallest point of `[lo, hi]` where the monotone predicate turns true (`ok(hi)` holds).
+fn bisect(lo: f64, hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
+    let (mut lo, mut hi) = (lo, hi);
+    for _ in 0..BISECTION_STEPS {
+        let mid = 0.5 * (lo + hi);
+        if ok(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vs_plant::block::ScalarElement;
+    use vs_plant::nonlinear::{Deviation, Hysteresis, HysteresisParams};
+
+    fn nominal() -> HysteresisCoefficients {
+        HysteresisCoefficients {
+            m_t: 0.2,
+            m_l: 2.5,
+            m_r: 2.0,
+            m_b: 0.1,
+            m_s: 1.0,
+            m_i: 1.2,
+            c_t: 0.15,
+            c_l: -0.08,
+            c_r: 0.1,
+            c_b: -0.2,
+        }
+    }
+
+    fn uncertain() -> ParameterBox {
+        let mut d = Vec::new();
+        for p in Parameter::ALL {
+            let r = match p {
+                Parameter::CT | Parameter::CL | Parameter::CR | Parameter::CB => 0.35,
+                _ => 0.15,
+            };
+            d.push((p, Deviation::Relative(r)));
+        }
+        ParameterBox::new(nominal(), &d).unwrap()
+    }
+
+    /// Vertices of the full box that are valid parameter sets (corner order may fail at a
+    /// few; those are not hystereses of the model and are skipped).
+    fn vertices(bx: &ParameterBox) -> Vec<HysteresisParams> {
+        let k0 = nominal();
+        (0..1024_u32)
+            .filter_map(|vertex| {
+                let mut k = k0;
+                for (bit, &p) in Parameter::ALL.iter().enumerate() {
+                    let s = if vertex & (1 << bit) == 0 { -1.0 } else { 1.0 };
+                    k = k.with(p, k0.get(p) + s * bx.radius(p));
+                }
+                HysteresisParams::new(k).ok()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn envelopes_enclose_every_vertex_boundary() {
+        let bx = uncertain();
+        let env = HysteresisEnvelope::new(bx, "actuator", 0).unwrap();
+        let sets = vertices(&bx);
+        assert!(sets.len() > 500);
+        for k in 0..=400 {
+            let v = -2.0 + 4.0 * k as f64 / 400.0;
+            for p in &sets {
+                // Independent: the element's own boundaries at a vertex of the box.
+                assert!(env.lower(v) <= p.ascending(v) + 1e-12, "v = {v}");
+                assert!(env.upper(v) >= p.descending(v) - 1e-12, "v = {v}");
+            }
+        }
+    }
+
+    #[test]
+    fn guaranteed_inputs_hold_for_simulated_elements() {
+        let bx = uncertain();
+        let env = HysteresisEnvelope::new(bx, "actuator", 0).unwrap();
+        for &target in &[-1.0, -0.3, -0.1, 0.0, 0.12, 0.5, 1.5] {
+            let up = env.input_guaranteeing_at_least(target).unwrap();
+            let down = env.input_guaranteeing_at_most(target).unwrap();
+            assert!(env.lower(up) >= target - 1e-9);
+            assert!(env.upper(down) <= target + 1e-9);
+            for p in vertices(&bx) {
+                // Start at either extreme of the loop, then move to the guaranteed input.
+                for start in [-3.0, 3.0] {
+                    let mut h = Hysteresis::new(p, start, p.ascending(start)).unwrap();
+                    assert!(h.step(up) >= target - 1e-9);
+                    assert!(h.step(down) <= target + 1e-9);
+                }
+            }
+        }
+        // The slice of a sensor reading contains the simulated inputs.
+        let (lo, hi) = env.inputs_consistent_with(0.05).unwrap();
+        for p in vertices(&bx) {
+            let y_low = p.descending_inverse(0.05);
+            let y_high = p.ascending_inverse(0.05);
+            assert!(lo <= y_low + 1e-9 && y_high <= hi + 1e-9);
+        }
+        assert!(env.largest_width(1.0, 101) > nominal().c_t - nominal().c_b);
+    }
+
+    #[test]
+    fn dead_zone_inverse_is_the_break_point_plus_the_level() {
+        // u = m_r (v − c_r) right of c_r: u ≥ 1 needs v ≥ 0.5 + 1 = 1.5 exactly.
+        let dz = HysteresisCoefficients {
+            m_t: 0.0,
+            m_l: 1.0,
+            m_r: 1.0,
+            m_b: 0.0,
+            m_s: 1.0,
+            m_i: 1.0,
+            c_t: 0.0,
+            c_l: -0.5,
+            c_r: 0.5,
+            c_b: 0.0,
+        };
+        let bx = ParameterBox::new(dz, &[]).unwrap();
+        let env = HysteresisEnvelope::new(bx, "actuator", 0).unwrap();
+        let v = env.input_guaranteeing_at_least(1.0).unwrap();
+        assert!((v - 1.5).abs() < 1e-9);
+    }
+}

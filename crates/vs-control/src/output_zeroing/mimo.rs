@@ -1,0 +1,122 @@
+//! Theorem 5.2 with Proposition 5.1 (square MIMO, hysteresis in actuators and sensors).
+//!
+//! Proposition 5.1: for half-widths `Δ_j > 0`, every u in the box
+//! `{u : |u_j − u_c,j| ≤ Δ_j}` around `u_c = −B2⁻¹ (k ∘ σ(y_m))` satisfies the sliding
+//! condition of every channel when
+//!
+//! ```text
+//! k_i = γ (|φ0_i| + Ψ_i + η) + (|B2| Δ)_i,
+//! ```
+//!
+//! since `|(B2 (u − u_c))_i| ≤ (|B2| Δ)_i`. Each channel is then handled as in the SISO case,
+//! but two-sided: v_j is the smallest input with `L_j(v_j) ≥ u_c,j − Δ_j`, accepted when
+//! `U_j(v_j) ≤ u_c,j + Δ_j` (otherwise the largest input with `U_j ≤ u_c,j + Δ_j` is tried).
+//! `Δ_j` is the largest vertical width of channel j's uncertain loop over the command range
+//! (Assumption 5.1's ultimate bound ū), which makes the interval non-empty.
+
+use nalgebra::{SMatrix, SVector};
+
+use super::channels::ActuatorChannel;
+use super::runtime::{LawInputs, ZeroingLaw};
+use super::sensor_only::switching_gain;
+use crate::model_following::SwitchingFunction;
+
+/// The law of Theorem 5.2.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MimoHysteresisLaw<const M: usize> {
+    actuators: [ActuatorChannel; M],
+    b2_inverse: SMatrix<f64, M, M>,
+    box_coupling: SVector<f64, M>,
+    half_widths: SVector<f64, M>,
+    gamma: f64,
+    eta: f64,
+    switching: SwitchingFunction,
+    last_gain: SVector<f64, M>,
+    last_command: SVector<f64, M>,
+    infeasible: bool,
+}
+
+impl<const M: usize> MimoHysteresisLaw<M> {
+    pub(crate) fn new(
+        actuators: [ActuatorChannel; M],
+        b2: SMatrix<f64, M, M>,
+        b2_inverse: SMatrix<f64, M, M>,
+        half_widths: SVector<f64, M>,
+        gamma: f64,
+        eta: f64,
+        switching: SwitchingFunction,
+    ) -> Self {
+        Self {
+            actuators,
+            b2_inverse,
+            box_coupling: b2.abs() * half_widths,
+            half_widths,
+            gamma,
+            eta,
+            switching,
+            last_gain: SVector::zeros(),
+            last_command: SVector::zeros(),
+            infeasible: false,
+        }
+    }
+
+    /// The half-widths Δ of the box of Proposition 5.1.
+    pub fn half_widths(&self) -> SVector<f64, M> {
+        self.half_widths
+    }
+}
+
+impl<const M: usize> ZeroingLaw<M> for MimoHysteresisLaw<M> {
+    fn command(&mut self, inputs: &LawInputs<M>) -> SVector<f64, M> {
+        let k = switching_gain(inputs, self.gamma, self.eta) + self.box_coupling;
+        self.last_gain = k;
+        let w = SVector::<f64, M>::from_fn(|i, _| {
+            -k[i] * self.switching.apply(inputs.measured_output[i])
+        });
+        let centre = self.b2_inverse * w;
+        let mut infeasible = false;
+        let mut v = self.last_command;
+        for j in 0..M {
+            let envelope = self.actuators[j].envelope();
+            let (lo, hi) = (
+                centre[j] - self.half_widths[j],
+                centre[j] + self.half_widths[j],
+            );
+            let from_below = envelope.input_guaranteeing_at_least(lo);
+            let from_above = envelope.input_guaranteeing_at_most(hi);
+            match (from_below, from_above) {
+                (Some(a), _) if envelope.upper(a) <= hi => v[j] = a,
+                (_, Some(b)) if envelope.lower(b) >= lo => v[j] = b,
+                (Some(a), Some(b)) => {
+                    infeasible = true;
+                    v[j] = 0.5 * (a + b);
+                }
+                _ => infeasible = true,
+            }
+        }
+        self.infeasible = infeasible;
+        self.last_command = v;
+        v
+    }
+
+    fn nominal_actuator(&mut self, v: &SVector<f64, M>) -> SVector<f64, M> {
+        SVector::<f64, M>::from_fn(|j, _| self.actuators[j].nominal_step(v[j]))
+    }
+
+    fn reset(&mut self) {
+        for a in self.actuators.iter_mut() {
+            a.reset();
+        }
+        self.last_gain = SVector::zeros();
+        self.last_command = SVector::zeros();
+        self.infeasible = false;
+    }
+
+    fn last_gain(&self) -> SVector<f64, M> {
+        self.last_gain
+    }
+
+    fn last_infeasible(&self) -> bool {
+        self.infeasible
+    }
+}

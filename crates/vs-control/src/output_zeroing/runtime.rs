@@ -1,0 +1,224 @@
+//! The run-time part shared by paper B's three laws: the sampled reduced-order observer (4),
+//! discretised exactly at the controller period (ZOH of its inputs `ŷ` and `û`, which are
+//! constant over a period for û and sampled for ŷ), the known part of ẏ and the bounding
+//! function of its unknown part, as in the proof of Theorem 4.1 and eq. (8):
+//!
+//! ```text
+//! ẏ = φ0 + ψ + B2 u,   φ0 = A21 η̂ + (A22 − A21 L) ŷ,
+//! ψ = A21 e + (A22 − A21 L) δ_y,
+//! |ψ_i| ≤ Ψ_i = M0_i(t) + (G_y δ̄_y)_i + (G_u δ̄_u)_i + (Λ δ̄_y(y_m))_i,   Λ = |A22 − A21 L|,
+//! M0_i(t) = ‖(A21 e^{A(L) t})_i‖₂ ε0.
+//! ```
+//!
+//! [`OutputZeroingController`] wraps a [`ZeroingLaw`] (Theorem 4.1, 5.1 or 5.2), which turns
+//! `(y_m, φ0, Ψ)` into the command v. Nothing here allocates per update.
+
+use nalgebra::{SMatrix, SVector};
+
+use super::channels::SensorChannel;
+use crate::{Controller, LoopMeasurement};
+
+/// What a law receives at a sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LawInputs<const M: usize> {
+    /// The measured output `y_m`.
+    pub measured_output: SVector<f64, M>,
+    /// The known part φ0 of ẏ.
+    pub known: SVector<f64, M>,
+    /// The bound Ψ on the unknown part (`|ψ_i| ≤ Ψ_i`).
+    pub bound: SVector<f64, M>,
+}
+
+/// A control law of paper B: from the sample's [`LawInputs`] to the command v, and the
+/// nominal actuator output `û = f̂_u(v)` that drives the observer.
+pub trait ZeroingLaw<const M: usize> {
+    /// The command v (and, through the law's own state, the nominal û).
+    fn command(&mut self, inputs: &LawInputs<M>) -> SVector<f64, M>;
+    /// `f̂_u(v)` for the command just returned (for a plant without actuator hysteresis,
+    /// `û = v`); advances the nominal actuator's memory.
+    fn nominal_actuator(&mut self, v: &SVector<f64, M>) -> SVector<f64, M>;
+    /// Returns the law's memory to its start.
+    fn reset(&mut self);
+    /// The switching gain of the last update, per channel (for traces).
+    fn last_gain(&self) -> SVector<f64, M>;
+    /// Whether the last update could not guarantee the sliding condition (a numerical
+    /// outcome, e.g. a demanded level no bracket reached).
+    fn last_infeasible(&self) -> bool;
+}
+
+/// The observer and bound matrices on fixed-size matrices (K = n − m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ObserverMatrices<const K: usize, const M: usize> {
+    pub(crate) phi: SMatrix<f64, K, K>,
+    pub(crate) gamma_y: SMatrix<f64, K, M>,
+    pub(crate) gamma_u: SMatrix<f64, K, M>,
+    pub(crate) gain: SMatrix<f64, K, M>,
+    pub(crate) a21: SMatrix<f64, M, K>,
+    pub(crate) a22_minus_a21_l: SMatrix<f64, M, M>,
+    pub(crate) lambda: SMatrix<f64, M, M>,
+    /// `G_y δ̄_y + G_u δ̄_u` (with the integration margin).
+    pub(crate) forced_bound: SVector<f64, M>,
+    pub(crate) initial_error_bound: f64,
+    pub(crate) initial_estimate: SVector<f64, K>,
+}
+
+/// Channel diagnostics first (`y_hat`, `Psi`, `phi0`, `u_hat`, `k` per output), then `x1_hat`.
+const NAMES_1: [&str; 13] = [
+    "y_hat1", "Psi1", "phi0_1", "u_hat1", "k1", "x1_hat1", "x1_hat2", "x1_hat3", "x1_hat4",
+    "x1_hat5", "x1_hat6", "x1_hat7", "x1_hat8",
+];
+const NAMES_2: [&str; 18] = [
+    "y_hat1", "Psi1", "phi0_1", "u_hat1", "k1", "y_hat2", "Psi2", "phi0_2", "u_hat2", "k2",
+    "x1_hat1", "x1_hat2", "x1_hat3", "x1_hat4", "x1_hat5", "x1_hat6", "x1_hat7", "x1_hat8",
+];
+const NAMES_3: [&str; 23] = [
+    "y_hat1", "Psi1", "phi0_1", "u_hat1", "k1", "y_hat2", "Psi2", "phi0_2", "u_hat2", "k2",
+    "y_hat3", "Psi3", "phi0_3", "u_hat3", "k3", "x1_hat1", "x1_hat2", "x1_hat3", "x1_hat4",
+    "x1_hat5", "x1_hat6", "x1_hat7", "x1_hat8",
+];
+/// Most x1 estimates exposed as diagnostics.
+const MAX_X1_DIAGNOSTICS: usize = 8;
+/// Values per channel in the diagnostics.
+const PER_CHANNEL: usize = 5;
+
+/// Paper B's observer-based output-zeroing controller with law `Law`, sampled every
+/// `T_c`; measures `y_m` only (`LoopMeasurement<0, M, 0>`) and returns v.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputZeroingController<const K: usize, const M: usize, Law> {
+    matrices: ObserverMatrices<K, M>,
+    sensors: [SensorChannel; M],
+    law: Law,
+    sample_period: f64,
+    eta_hat: SVector<f64, K>,
+    power: SMatrix<f64, K, K>,
+    started: bool,
+    last_y_hat: SVector<f64, M>,
+    last_x1_hat: SVector<f64, K>,
+    last_inputs: LawInputs<M>,
+    last_u_hat: SVector<f64, M>,
+}
+
+impl<const K: usize, const M: usize, Law: ZeroingLaw<M>> OutputZeroingController<K, M, Law> {
+    pub(crate) fn from_parts(
+        matrices: ObserverMatrices<K, M>,
+        sensors: [SensorChannel; M],
+        law: Law,
+        sample_period: f64,
+    ) -> Self {
+        Self {
+            matrices,
+            sensors,
+            law,
+            sample_period,
+            eta_hat: SVector::zeros(),
+            power: SMatrix::identity(),
+            started: false,
+            last_y_hat: SVector::zeros(),
+            last_x1_hat: SVector::zeros(),
+            last_inputs: LawInputs {
+                measured_output: SVector::zeros(),
+                known: SVector::zeros(),
+                bound: SVector::zeros(),
+            },
+            last_u_hat: SVector::zeros(),
+        }
+    }
+
+    /// The estimate `x̂1 = η̂ − L ŷ` at the last sample.
+    pub fn state_estimate(&self) -> SVector<f64, K> {
+        self.last_x1_hat
+    }
+
+    /// The law.
+    pub fn law(&self) -> &Law {
+        &self.law
+    }
+
+    /// What the law received at the last sample (φ0, Ψ).
+    pub fn last_law_inputs(&self) -> &LawInputs<M> {
+        &self.last_inputs
+    }
+}
+
+impl<const K: usize, const M: usize, Law: ZeroingLaw<M>> Controller
+    for OutputZeroingController<K, M, Law>
+{
+    type Measurement = LoopMeasurement<0, M, 0>;
+    type Output = SVector<f64, M>;
+
+    fn sample_period(&self) -> f64 {
+        self.sample_period
+    }
+
+    fn update(&mut self, measurement: &Self::Measurement) -> SVector<f64, M> {
+        let m = &self.matrices;
+        let y_m = measurement.measured_output;
+        let mut y_hat = SVector::<f64, M>::zeros();
+        let mut y_bound = SVector::<f64, M>::zeros();
+        for i in 0..M {
+            let (estimate, bound) = self.sensors[i].estimate(y_m[i]);
+            y_hat[i] = estimate;
+            y_bound[i] = bound;
+        }
+        if !self.started {
+            // η̂(0) = x̂1(0) + L ŷ(0).
+            self.eta_hat = m.initial_estimate + m.gain * y_hat;
+            self.started = true;
+        }
+        let known = m.a21 * self.eta_hat + m.a22_minus_a21_l * y_hat;
+        let transient = m.a21 * self.power;
+        let mut bound = m.forced_bound + m.lambda * y_bound;
+        for i in 0..M {
+            bound[i] += transient.row(i).norm() * m.initial_error_bound;
+        }
+        let inputs = LawInputs {
+            measured_output: y_m,
+            known,
+            bound,
+        };
+        let v = self.law.command(&inputs);
+        let u_hat = self.law.nominal_actuator(&v);
+        self.last_x1_hat = self.eta_hat - m.gain * y_hat;
+        self.last_y_hat = y_hat;
+        self.last_inputs = inputs;
+        self.last_u_hat = u_hat;
+        self.eta_hat = m.phi * self.eta_hat + m.gamma_y * y_hat + m.gamma_u * u_hat;
+        self.power = self.power * m.phi;
+        v
+    }
+
+    fn reset(&mut self) {
+        self.eta_hat = SVector::zeros();
+        self.power = SMatrix::identity();
+        self.started = false;
+        self.law.reset();
+    }
+
+    fn diagnostic_names(&self) -> &'static [&'static str] {
+        let len = PER_CHANNEL * M + K.min(MAX_X1_DIAGNOSTICS);
+        match M {
+            1 => &NAMES_1[..len],
+            2 => &NAMES_2[..len],
+            3 => &NAMES_3[..len],
+            _ => &[],
+        }
+    }
+
+    fn diagnostics(&self, out: &mut [f64]) {
+        if !(1..=3).contains(&M) {
+            return;
+        }
+        let gain = self.law.last_gain();
+        for i in 0..M {
+            let base = PER_CHANNEL * i;
+            out[base] = self.last_y_hat[i];
+            out[base + 1] = self.last_inputs.bound[i];
+            out[base + 2] = self.last_inputs.known[i];
+            out[base + 3] = self.last_u_hat[i];
+            out[base + 4] = gain[i];
+        }
+        for k in 0..K.min(MAX_X1_DIAGNOSTICS) {
+            out[PER_CHANNEL * M + k] = self.last_x1_hat[k];
+        }
+    }
+}
