@@ -260,9 +260,9 @@ impl HysteresisEnvelope {
                 expand(z_eval.min(1.0), -1.0, |v| g(v) < target)?
             };
             if g(a_eval) >= target {
-                return Some(a_eval);
+                return Some(inside(a_eval, a, z));
             }
-            return Some(bisect(a_eval, z_eval, |v| g(v) >= target));
+            return Some(inside(bisect(a_eval, z_eval, |v| g(v) >= target), a, z));
         }
         None
     }
@@ -290,7 +290,7 @@ impl HysteresisEnvelope {
                 expand(a_eval.max(-1.0), 1.0, |v| g(v) > target)?
             };
             if g(z_eval) <= target {
-                return Some(z_eval);
+                return Some(inside(z_eval, a, z));
             }
             // Largest v with g(v) ≤ target: the bisection keeps `ok(lo)`.
             let mut lo = a_eval;
@@ -303,7 +303,7 @@ impl HysteresisEnvelope {
                     hi = mid;
                 }
             }
-            return Some(lo);
+            return Some(inside(lo, a, z));
         }
         None
     }
@@ -342,6 +342,16 @@ impl HysteresisEnvelope {
             .map(|v| self.upper(v) - self.lower(v))
             .fold(0.0, f64::max)
     }
+}
+
+/// Moves a point off the ends of its region `[a, z]` by more than the probe offset of
+/// [`HysteresisEnvelope::lower`], so that the pointwise envelope at the returned point uses
+/// this region's branches only (at a region end the neighbour's branches count too). The
+/// envelopes are continuous within a region, so the move changes the value by about 1e-10.
+fn inside(v: f64, a: f64, z: f64) -> f64 {
+    let eps = 1e-10 * v.abs().max(1.0);
+    let v = if a.is_finite() { v.max(a + eps) } else { v };
+    if z.is_finite() { v.min(z - eps) } else { v }
 }
 
 fn interior(a: f64, z: f64) -> f64 {

@@ -2,3 +2,4 @@
 //! reproduction so that all three run exactly the same set-up.
 
 pub mod paper_a;
+pub mod paper_b;

@@ -8,4 +8,5 @@ mod common;
 mod integration;
 mod loops;
 mod paper_a;
+mod paper_b;
 mod run_errors;
