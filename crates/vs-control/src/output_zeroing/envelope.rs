@@ -8,21 +8,28 @@
 //! linear-fractional function of each of its four parameters separately, hence monotone in
 //! each, so its range over the box is spanned by the 16 vertices of its parameters; a branch
 //! is *possibly active* at v when v lies in the range where some p puts it on the boundary.
-//! With the sound branch bounds `|f_b,p(v) − f̂_b(v)| ≤ δ̄_b(v)` of
-//! [`ParameterBox::deviation_bound`],
+//! Each branch value `f_b,p(v)` is, at fixed v, monotone in each of its parameters too
+//! (affine for R, L, T, B; through the corner for S and I), so its exact range over the box
+//! is spanned by the lines of the branch at the vertices of its parameters (4 for the lines,
+//! 32 for S and I), and
 //!
 //! ```text
-//! L(v) = min over ascending branches b possibly active at v of  f̂_b(v) − δ̄_b(v)  ≤ F_asc,p(v),
-//! U(v) = max over descending branches b possibly active at v of f̂_b(v) + δ̄_b(v) ≥ F_desc,p(v),
+//! L(v) = min over ascending branches b possibly active at v of  min_p f_b,p(v)  ≤ F_asc,p(v),
+//! U(v) = max over descending branches b possibly active at v of max_p f_b,p(v)  ≥ F_desc,p(v),
 //! ```
 //!
-//! for every p in the box. Between consecutive corner-range ends the active set is fixed and
+//! for every p in the box. Each branch's bound is tightened by its corner ordinates: while
+//! on `F_asc`, B, R and S are at least the lowest ordinate of `P_bl`, `P_br`, `P_tr`
+//! respectively; while on `F_desc`, I, L and T are at most the highest of `P_bl`, `P_tl`,
+//! `P_tr` (the lines of a vertex extended beyond its own corner would otherwise count).
+//! Between consecutive corner-range ends the active set is fixed and
 //! L, U are nondecreasing (every branch's slope exceeds its slope uncertainty), so the
 //! inverses below are found region by region by bisection. Choosing v with `L(v) ≥ ū`
 //! guarantees `u ≥ ū` whatever the parameters and the state of the loop: this is the
 //! "branch the actuator output is guaranteed to be on" of law (10), with the margins (9)
-//! carried by δ̄_b (derivation: `docs/derivations/paper-b-control-laws.md`, section 5).
+//! carried by the vertex lines (derivation: `docs/derivations/paper-b-control-laws.md`, section 5).
 
+use vs_plant::nonlinear::hysteresis::Point;
 use vs_plant::nonlinear::{Branch, HysteresisCoefficients, Parameter, ParameterBox};
 
 use crate::ControlError;
@@ -57,32 +64,112 @@ pub struct HysteresisEnvelope {
     /// Sorted ends of the corner ranges relevant to each side.
     ascending_breaks: [f64; 6],
     descending_breaks: [f64; 6],
+    /// The branch lines at the vertices of each branch's parameters, in the order of
+    /// `Branch::ALL` (R, L, T, B, S, I).
+    lines: [VertexLines; 6],
+    /// Lower bounds of each ascending branch while it is on the boundary (order of
+    /// `Branch::ALL`).
+    floors: [f64; 6],
+    /// Upper bounds of each descending branch while it is on the boundary.
+    ceilings: [f64; 6],
 }
 
+/// Most vertices of one branch: S and I depend on five parameters.
+const MAX_VERTICES: usize = 32;
+
+/// The lines `u = slope · v + intercept` of one branch at the vertices of its parameters.
+/// Each branch value is, at fixed v, monotone in each of its parameters separately (affine
+/// for R, L, T, B; linear-fractional through the corner for S and I), so its range over the
+/// box is spanned by these vertices: `min_k` and `max_k` of the lines are the exact bounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct VertexLines {
+    slope: [f64; MAX_VERTICES],
+    intercept: [f64; MAX_VERTICES],
+    len: usize,
+}
+
+impl VertexLines {
+    fn new(parameters: &ParameterBox, nominal: HysteresisCoefficients, branch: Branch) -> Self {
+        use Parameter::*;
+        let (which, slope_of): (&[Parameter], Parameter) = match branch {
+            Branch::Right => (&[MR, CR], MR),
+            Branch::Left => (&[ML, CL], ML),
+            Branch::Top => (&[MT, CT], MT),
+            Branch::Bottom => (&[MB, CB], MB),
+            Branch::Superior => (&[CR, CT, MR, MT, MS], MS),
+            Branch::Inferior => (&[CL, CB, ML, MB, MI], MI),
+        };
+        let mut lines = Self {
+            slope: [0.0; MAX_VERTICES],
+            intercept: [0.0; MAX_VERTICES],
+            len: 1 << which.len(),
+        };
+        for vertex in 0..lines.len {
+            let mut k = nominal;
+            for (bit, &p) in which.iter().enumerate() {
+                let sign = if vertex & (1 << bit) == 0 { -1.0 } else { 1.0 };
+                k = k.with(p, nominal.get(p) + sign * parameters.radius(p));
+            }
+            lines.slope[vertex] = k.get(slope_of);
+            lines.intercept[vertex] = k.branch_value(branch, 0.0);
+        }
+        lines
+    }
+
+    /// `(min, max)` of the lines at v, widened by a rounding margin of `16 ε` relative.
+    #[inline]
+    fn range(&self, v: f64) -> (f64, f64) {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        let mut scale = 0.0_f64;
+        for k in 0..self.len {
+            let value = self.slope[k] * v + self.intercept[k];
+            lo = lo.min(value);
+            hi = hi.max(value);
+            scale = scale.max(self.intercept[k].abs() + (self.slope[k] * v).abs());
+        }
+        let margin = 16.0 * f64::EPSILON * scale;
+        (lo - margin, hi + margin)
+    }
+}
+
+/// The ranges over the box of a corner's abscissa and ordinate.
 fn corner_range(
     parameters: &ParameterBox,
     which: [Parameter; 4],
-    corner: fn(&HysteresisCoefficients) -> f64,
-) -> Option<Range> {
+    corner: fn(&HysteresisCoefficients) -> Point,
+) -> Option<(Range, Range)> {
     let nominal = parameters.nominal().coefficients()?;
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
+    let mut v = Range {
+        lo: f64::INFINITY,
+        hi: f64::NEG_INFINITY,
+    };
+    let mut u = v;
     for vertex in 0..16_u32 {
         let mut k = nominal;
         for (bit, &p) in which.iter().enumerate() {
             let sign = if vertex & (1 << bit) == 0 { -1.0 } else { 1.0 };
             k = k.with(p, nominal.get(p) + sign * parameters.radius(p));
         }
-        let v = corner(&k);
-        lo = lo.min(v);
-        hi = hi.max(v);
+        let point = corner(&k);
+        v = Range {
+            lo: v.lo.min(point.v),
+            hi: v.hi.max(point.v),
+        };
+        u = Range {
+            lo: u.lo.min(point.u),
+            hi: u.hi.max(point.u),
+        };
     }
-    // Rounding margin of the corner formula.
-    let margin = 16.0 * f64::EPSILON * lo.abs().max(hi.abs()).max(1.0);
-    Some(Range {
-        lo: lo - margin,
-        hi: hi + margin,
-    })
+    // Rounding margin of the corner formulas.
+    let widen = |r: Range| {
+        let margin = 16.0 * f64::EPSILON * r.lo.abs().max(r.hi.abs()).max(1.0);
+        Range {
+            lo: r.lo - margin,
+            hi: r.hi + margin,
+        }
+    };
+    Some((widen(v), widen(u)))
 }
 
 fn sorted(values: [f64; 6]) -> [f64; 6] {
@@ -108,14 +195,19 @@ impl HysteresisEnvelope {
             channel,
             reason: "the loop has no corners (backlash case); give finite top and bottom lines",
         };
-        let bl = corner_range(&parameters, [CL, CB, ML, MB], |k| k.bottom_left().v)
+        let (bl, bl_u) = corner_range(&parameters, [CL, CB, ML, MB], |k| k.bottom_left())
             .ok_or_else(unsupported)?;
-        let br = corner_range(&parameters, [CR, CB, MR, MB], |k| k.bottom_right().v)
+        let (br, br_u) = corner_range(&parameters, [CR, CB, MR, MB], |k| k.bottom_right())
             .ok_or_else(unsupported)?;
-        let tr = corner_range(&parameters, [CR, CT, MR, MT], |k| k.top_right().v)
+        let (tr, tr_u) = corner_range(&parameters, [CR, CT, MR, MT], |k| k.top_right())
             .ok_or_else(unsupported)?;
-        let tl = corner_range(&parameters, [CL, CT, ML, MT], |k| k.top_left().v)
+        let (tl, tl_u) = corner_range(&parameters, [CL, CT, ML, MT], |k| k.top_left())
             .ok_or_else(unsupported)?;
+        let nominal = parameters
+            .nominal()
+            .coefficients()
+            .ok_or_else(unsupported)?;
+        let lines = Branch::ALL.map(|b| VertexLines::new(&parameters, nominal, b));
         Ok(Self {
             parameters,
             bottom_left: bl,
@@ -124,6 +216,26 @@ impl HysteresisEnvelope {
             top_left: tl,
             ascending_breaks: sorted([bl.lo, bl.hi, br.lo, br.hi, tr.lo, tr.hi]),
             descending_breaks: sorted([bl.lo, bl.hi, tl.lo, tl.hi, tr.lo, tr.hi]),
+            lines,
+            // On the ascending boundary B starts at P_bl, R at P_br, S at P_tr (nondecreasing):
+            // their values while active are at least the lowest of those corners. On the
+            // descending one I ends at P_bl, L at P_tl, T at P_tr: at most the highest.
+            floors: [
+                br_u.lo,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+                bl_u.lo,
+                tr_u.lo,
+                f64::NEG_INFINITY,
+            ],
+            ceilings: [
+                f64::INFINITY,
+                tl_u.hi,
+                tr_u.hi,
+                f64::INFINITY,
+                f64::INFINITY,
+                bl_u.hi,
+            ],
         })
     }
 
@@ -188,11 +300,11 @@ impl HysteresisEnvelope {
             if !self.active(side, b, probe) {
                 continue;
             }
-            let nominal = self.parameters.nominal_branch(b, v);
-            let radius = self.parameters.deviation_bound(b, v);
+            let index = Branch::ALL.iter().position(|&x| x == b).unwrap_or(0);
+            let (lo, hi) = self.lines[index].range(v);
             value = match side {
-                Side::Ascending => value.min(nominal - radius),
-                Side::Descending => value.max(nominal + radius),
+                Side::Ascending => value.min(lo.max(self.floors[index])),
+                Side::Descending => value.max(hi.min(self.ceilings[index])),
             };
         }
         value

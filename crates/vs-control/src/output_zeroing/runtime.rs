@@ -183,7 +183,7 @@ impl<const K: usize, const M: usize, Law: ZeroingLaw<M>> Controller
         self.last_inputs = inputs;
         self.last_u_hat = u_hat;
         self.eta_hat = m.phi * self.eta_hat + m.gamma_y * y_hat + m.gamma_u * u_hat;
-        self.power = self.power * m.phi;
+        self.power *= m.phi;
         v
     }
 

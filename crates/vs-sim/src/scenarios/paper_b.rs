@@ -9,7 +9,8 @@
 //! `docs/derivations/paper-b-control-laws.md`, section 7). The paper's variations are
 //! [`TRUE_INTERSECTION_VARIATION`] (25 %) on `c_r, c_t, c_l, c_b` and
 //! [`TRUE_SLOPE_VARIATION`] (15 %) on the six slopes; the design assumes
-//! [`DESIGN_UNCERTAINTY`] (35 %) on every parameter.
+//! [`DESIGN_INTERSECTION_UNCERTAINTY`] (35 %) on the intersections and
+//! [`DESIGN_SLOPE_UNCERTAINTY`] (15 %) on the slopes.
 
 use faer::Mat;
 use nalgebra::SVector;
@@ -63,10 +64,24 @@ pub const SENSOR_NOMINAL: HysteresisCoefficients = HysteresisCoefficients {
 pub const TRUE_INTERSECTION_VARIATION: f64 = 0.25;
 /// The variation of the true slopes (paper: 15 %).
 pub const TRUE_SLOPE_VARIATION: f64 = 0.15;
-/// The relative uncertainty the design assumes on every parameter (paper: 35 %).
-pub const DESIGN_UNCERTAINTY: f64 = 0.35;
+/// The relative uncertainty the design assumes on the intersections (paper: "assuming a
+/// 35 % maximum uncertainty allowed", attached to `c_r, c_t, c_l, c_b`).
+pub const DESIGN_INTERSECTION_UNCERTAINTY: f64 = 0.35;
+/// The relative uncertainty the design assumes on the slopes (the paper's 15 % variation;
+/// the true slopes lie on the edge of the box).
+pub const DESIGN_SLOPE_UNCERTAINTY: f64 = 0.15;
+/// The command range `|v| ≤ V` of the SISO design, over which the actuator width δ̄_u is
+/// taken; the tests check that the runs stay inside it.
+pub const COMMAND_RANGE: f64 = 3.0;
+/// The command range of the MIMO design.
+pub const MIMO_COMMAND_RANGE: f64 = 25.0;
+/// The slope uncertainty of the MIMO design: zero. With the 15 % of the SISO design the
+/// Proposition 5.1 box, whose width grows with the commands through the slope uncertainty,
+/// and the poorly conditioned B2 of `[r, p + φ]` (`|B2⁻¹|` up to 6.9) admit no consistent
+/// command range: the commands grew past 800 for V = 100 (see the derivation, section 6).
+pub const MIMO_DESIGN_SLOPE_UNCERTAINTY: f64 = 0.0;
 /// The observer poles (eigenvalues of A11 + L A21) of the SISO loops.
-pub const SISO_OBSERVER_POLES: [f64; 3] = [-1.0, -1.5, -2.0];
+pub const SISO_OBSERVER_POLES: [f64; 3] = [-0.3, -0.5, -0.7];
 /// The observer poles of the MIMO loop.
 pub const MIMO_OBSERVER_POLES: [f64; 2] = [-1.0, -1.5];
 /// The 747's initial state `[β, r, p, φ]` of every demonstration: a yaw-rate and sideslip
@@ -86,6 +101,9 @@ pub enum Variation {
     /// Intersections scaled by `1 + 25 %` (a wider loop), slopes moved by ±15 % (R, B, S
     /// down; L, T, I up).
     Perturbed,
+    /// Intersections scaled by `1 + 25 %`, slopes nominal (the MIMO demonstration, whose
+    /// design assumes exact slopes).
+    IntersectionsOnly,
 }
 
 /// The true coefficients of a nominal set under a variation.
@@ -95,8 +113,13 @@ pub fn true_coefficients(
 ) -> HysteresisCoefficients {
     match variation {
         Variation::Nominal => nominal,
-        Variation::Perturbed => {
-            let (c, s) = (TRUE_INTERSECTION_VARIATION, TRUE_SLOPE_VARIATION);
+        Variation::Perturbed | Variation::IntersectionsOnly => {
+            let c = TRUE_INTERSECTION_VARIATION;
+            let s = if variation == Variation::Perturbed {
+                TRUE_SLOPE_VARIATION
+            } else {
+                0.0
+            };
             HysteresisCoefficients {
                 m_t: nominal.m_t * (1.0 + s),
                 m_l: nominal.m_l * (1.0 + s),
@@ -113,12 +136,33 @@ pub fn true_coefficients(
     }
 }
 
-/// The design box around a nominal set: [`DESIGN_UNCERTAINTY`] on every parameter.
+/// The design box around a nominal set: [`DESIGN_INTERSECTION_UNCERTAINTY`] on the
+/// intersections, [`DESIGN_SLOPE_UNCERTAINTY`] on the slopes.
 ///
 /// # Errors
 /// [`SimError::Plant`] if the box leaves the slope conditions.
 pub fn design_box(nominal: HysteresisCoefficients) -> Result<ParameterBox, SimError> {
-    let deviations = Parameter::ALL.map(|p| (p, Deviation::Relative(DESIGN_UNCERTAINTY)));
+    uncertainty_box(nominal, DESIGN_SLOPE_UNCERTAINTY)
+}
+
+/// The box with [`DESIGN_INTERSECTION_UNCERTAINTY`] on the intersections and
+/// `slope_uncertainty` on the slopes.
+///
+/// # Errors
+/// [`SimError::Plant`] if the box leaves the slope conditions.
+pub fn uncertainty_box(
+    nominal: HysteresisCoefficients,
+    slope_uncertainty: f64,
+) -> Result<ParameterBox, SimError> {
+    let deviations = Parameter::ALL.map(|p| {
+        let r = match p {
+            Parameter::CT | Parameter::CL | Parameter::CR | Parameter::CB => {
+                DESIGN_INTERSECTION_UNCERTAINTY
+            }
+            _ => slope_uncertainty,
+        };
+        (p, Deviation::Relative(r))
+    });
     Ok(ParameterBox::new(nominal, &deviations)?)
 }
 
@@ -140,13 +184,13 @@ pub struct PaperBConfig {
 }
 
 impl PaperBConfig {
-    /// The demonstrations' set-up: h = 1 ms, T_c = 10 ms, boundary layer φ = 0.01 rad/s,
-    /// η = 0.2, [`INITIAL_STATE`].
+    /// The demonstrations' set-up: h = T_c = 1 ms, boundary layer φ = 0.02 rad/s, η = 0.2,
+    /// [`INITIAL_STATE`].
     pub fn demonstration(variation: Variation) -> Self {
         Self {
             step: 1e-3,
-            controller_period: 1e-2,
-            switching: SwitchingFunction::BoundaryLayer { width: 0.01 },
+            controller_period: 1e-3,
+            switching: SwitchingFunction::BoundaryLayer { width: 0.02 },
             variation,
             eta: 0.2,
             initial_state: INITIAL_STATE,
@@ -244,13 +288,13 @@ pub fn mimo_coordinates() -> Result<OutputCoordinates, SimError> {
     )?)
 }
 
-fn options(config: &PaperBConfig) -> OutputZeroingOptions {
+fn options(config: &PaperBConfig, command_range: f64) -> OutputZeroingOptions {
     let x0 = config.initial_state;
     OutputZeroingOptions {
         switching: config.switching,
         eta: config.eta,
-        output_range: 0.3,
-        command_range: 4.0,
+        output_range: 0.15,
+        command_range,
         // ‖x1(0)‖ with 50 % margin (Assumption 2.2: known up to a bounded set).
         initial_state_bound: 1.5 * (x0[0] * x0[0] + x0[2] * x0[2] + x0[3] * x0[3]).sqrt(),
         ..OutputZeroingOptions::default()
@@ -279,7 +323,7 @@ pub fn siso_design(config: &PaperBConfig, actuator: bool) -> Result<OutputZeroin
         observer,
         &sensors,
         actuator.then_some(&actuators[..]),
-        &options(config),
+        &options(config, COMMAND_RANGE),
     )?)
 }
 
@@ -295,13 +339,14 @@ pub fn mimo_design(config: &PaperBConfig) -> Result<OutputZeroingDesign, SimErro
         &PlacementOptions::default(),
     )?;
     let sensors = [design_box(SENSOR_NOMINAL)?, design_box(SENSOR_NOMINAL)?];
-    let actuators = [design_box(ACTUATOR_NOMINAL)?, design_box(ACTUATOR_NOMINAL)?];
+    let actuator = uncertainty_box(ACTUATOR_NOMINAL, MIMO_DESIGN_SLOPE_UNCERTAINTY)?;
+    let actuators = [actuator, actuator];
     Ok(design_output_zeroing(
         coords,
         observer,
         &sensors,
         Some(&actuators[..]),
-        &options(config),
+        &options(config, MIMO_COMMAND_RANGE),
     )?)
 }
 

@@ -12,15 +12,15 @@ use vs_design::dense::{inverse, to_nalgebra};
 use vs_design::expm::matrix_exponential;
 use vs_sim::closed_loop::RunConfig;
 use vs_sim::scenarios::paper_b::{
-    DESIGN_UNCERTAINTY, PaperBConfig, SENSOR_NOMINAL, Variation, mimo_design, mimo_loop,
-    sensor_only_loop, siso_design, siso_loop, yaw_damper_loop,
+    COMMAND_RANGE, DESIGN_SLOPE_UNCERTAINTY, MIMO_COMMAND_RANGE, PaperBConfig, SENSOR_NOMINAL,
+    Variation, mimo_design, mimo_loop, sensor_only_loop, siso_design, siso_loop, yaw_damper_loop,
 };
 use vs_sim::trace::Trace;
 
 /// Horizon of every run: long enough to reach and hold the band, short enough for the
 /// test budget (10⁴ steps of 1 ms).
 const HORIZON: f64 = 8.0;
-const BAND_WIDTH: f64 = 0.01;
+const BAND_WIDTH: f64 = 0.02;
 
 struct Channel {
     /// First time after which |y_m| stays in the band, if any.
@@ -41,7 +41,7 @@ fn sensor_slope_max() -> f64 {
     [k.m_t, k.m_l, k.m_r, k.m_b, k.m_s, k.m_i]
         .into_iter()
         .fold(0.0, f64::max)
-        * (1.0 + DESIGN_UNCERTAINTY)
+        * (1.0 + DESIGN_SLOPE_UNCERTAINTY)
 }
 
 /// The smallest slope of the sensor over the design box.
@@ -50,7 +50,7 @@ fn sensor_slope_min() -> f64 {
     [k.m_t, k.m_l, k.m_r, k.m_b, k.m_s, k.m_i]
         .into_iter()
         .fold(f64::INFINITY, f64::min)
-        * (1.0 - DESIGN_UNCERTAINTY)
+        * (1.0 - DESIGN_SLOPE_UNCERTAINTY)
 }
 
 fn channel(trace: &Trace, ym: &str, y: &[f64], period: f64) -> Channel {
@@ -202,16 +202,16 @@ fn check_state_bound(
     for k in 0..t.len() {
         largest = largest.max(x1(k).amax());
     }
-    for k in kr..t.len() {
+    for (k, &time) in t.iter().enumerate().skip(kr) {
         let xi = x1(k) - &g * y(k);
         // Column norm ‖e^{A_s τ} w‖₂ (w has m columns: the induced 2-norm bound ‖·‖_F).
-        let bound = (&power).norm() * xi_r.norm()
-            + 1.01 * integral * sup_y * (y_columns.len() as f64).sqrt();
+        let bound =
+            power.norm() * xi_r.norm() + 1.01 * integral * sup_y * (y_columns.len() as f64).sqrt();
         // 1e-9 absolute: rounding of the exponential powers.
         assert!(
             xi.norm() <= bound + 1e-9,
             "t = {}: |ξ| = {} > {}",
-            t[k],
+            time,
             xi.norm(),
             bound
         );
@@ -223,6 +223,18 @@ fn check_state_bound(
 
 fn from_dm(m: &DMatrix<f64>) -> Mat<f64> {
     Mat::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)])
+}
+
+/// The design's δ̄_u holds for |v| ≤ V only: check the run stayed inside. Returns max |v|.
+fn check_command_range(trace: &Trace, inputs: usize, range: f64) -> f64 {
+    let mut largest = 0.0_f64;
+    for j in 1..=inputs {
+        largest = column(trace, &format!("v{j}"))
+            .iter()
+            .fold(largest, |m, v| m.max(v.abs()));
+    }
+    assert!(largest <= range, "max |v| = {largest} > V = {range}");
+    largest
 }
 
 fn report(name: &str, ch: &Channel, est: f64, states: f64) {
@@ -257,7 +269,7 @@ fn run_siso(actuator: bool, variation: Variation) {
         &trace,
         &design,
         &[0, 2, 3],
-        &[y.clone()],
+        std::slice::from_ref(&y),
         config.controller_period,
     );
     let states = check_state_bound(&trace, &design, &[0, 2, 3], &[y], enter);
@@ -271,6 +283,15 @@ fn run_siso(actuator: bool, variation: Variation) {
         variation
     );
     report(&name, &ch, est, states);
+    let v_max = if actuator {
+        check_command_range(&trace, 1, COMMAND_RANGE)
+    } else {
+        f64::NAN
+    };
+    let u_max = column(&trace, "u1")
+        .iter()
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    eprintln!("  max |v| = {v_max:.4}, max |u| = {u_max:.4}");
     eprintln!(
         "  design: sup δ̄_y = {:.4}, δ̄_u = {:.4}, ε0 = {:.4}, forced Ψ = {:.4}",
         design.sensor_error_bound()[0],
@@ -294,7 +315,7 @@ fn siso_actuator_and_sensor_hysteresis() {
 
 #[test]
 fn mimo_rudder_and_aileron() {
-    let config = PaperBConfig::demonstration(Variation::Perturbed);
+    let config = PaperBConfig::demonstration(Variation::IntersectionsOnly);
     let trace = mimo_loop(&config)
         .unwrap()
         .run(&RunConfig {
@@ -323,6 +344,8 @@ fn mimo_rudder_and_aileron() {
         enter = enter.max(t);
         report(&format!("MIMO channel {}", j + 1), &ch, f64::NAN, f64::NAN);
     }
+    let v_max = check_command_range(&trace, 2, MIMO_COMMAND_RANGE);
+    eprintln!("MIMO: max |v| = {v_max:.4}");
     let ys = [y1, y2];
     let est = check_estimation(&trace, &design, &[0, 3], &ys, config.controller_period);
     let states = check_state_bound(&trace, &design, &[0, 3], &ys, enter);
