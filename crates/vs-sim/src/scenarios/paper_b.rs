@@ -4,7 +4,7 @@
 //! the tests, the benchmarks and the reproduction.
 //!
 //! The printed nominal hysteresis values are unreadable, so we use the documented sets
-//! [`ACTUATOR_NOMINAL`] and [`SENSOR_NOMINAL`] (loop widths 0.1–0.35 rad for the rudder,
+//! [`ACTUATOR_NOMINAL`] and [`SENSOR_NOMINAL`] (loop widths 0.18–0.35 rad for the rudder,
 //! 0.04 rad/s for the yaw-rate sensor, slopes 0.1–2.5; see
 //! `docs/derivations/paper-b-control-laws.md`, section 7). The paper's variations are
 //! [`TRUE_INTERSECTION_VARIATION`] (25 %) on `c_r, c_t, c_l, c_b` and
@@ -71,8 +71,10 @@ pub const DESIGN_INTERSECTION_UNCERTAINTY: f64 = 0.35;
 /// the true slopes lie on the edge of the box).
 pub const DESIGN_SLOPE_UNCERTAINTY: f64 = 0.15;
 /// The command range `|v| ≤ V` of the SISO design, over which the actuator width δ̄_u is
-/// taken; the tests check that the runs stay inside it.
-pub const COMMAND_RANGE: f64 = 3.0;
+/// taken; the tests check that the runs stay inside it. With 15 % slope uncertainty the
+/// width grows with V and so do the commands: V = 3 and 6 were exceeded (4.0, 6.0), V = 10
+/// is consistent (largest command 8.8).
+pub const COMMAND_RANGE: f64 = 10.0;
 /// The command range of the MIMO design.
 pub const MIMO_COMMAND_RANGE: f64 = 25.0;
 /// The slope uncertainty of the MIMO design: zero. With the 15 % of the SISO design the
