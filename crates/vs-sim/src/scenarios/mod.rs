@@ -3,3 +3,4 @@
 
 pub mod paper_a;
 pub mod paper_a_truth;
+pub mod paper_b;

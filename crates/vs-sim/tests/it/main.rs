@@ -11,4 +11,5 @@ mod loops;
 mod monte_carlo;
 mod paper_a;
 mod paper_a_truth;
+mod paper_b;
 mod run_errors;
