@@ -132,9 +132,13 @@ impl ControllabilityReport {
     pub fn is_controllable(&self) -> bool {
         self.rank == self.n_states
     }
-    /// Whether every uncontrollable mode lies in the open left half-plane.
+    /// Whether every uncontrollable mode lies in the open left half-plane, by a margin of
+    /// `1e-9 · max(1, |λ|)` (a mode on the imaginary axis computes with a real part of
+    /// rounding size and either sign).
     pub fn is_stabilisable(&self) -> bool {
-        self.uncontrollable_modes.iter().all(|l| l.re < 0.0)
+        self.uncontrollable_modes
+            .iter()
+            .all(|l| l.re < -1e-9 * l.norm().max(1.0))
     }
 }
 

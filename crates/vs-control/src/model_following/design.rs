@@ -8,6 +8,9 @@ use faer::{Mat, MatRef};
 use vs_design::dense::{check_finite, to_static};
 use vs_design::model_following::{ModelFollowing, erzberger};
 use vs_design::sliding::{SlidingAnalysis, sliding_mode_analysis};
+use vs_design::switching_surface::{
+    SwitchingSurface, SwitchingSurfaceOptions, design_switching_surface,
+};
 use vs_design::{DesignError, StateSpace};
 
 use super::law::{ModelFollowingController, SwitchingFunction};
@@ -338,6 +341,30 @@ pub fn design_model_following(
         sliding_on_model,
         sliding_on_plant,
     })
+}
+
+/// Designs the controller from the desired sliding poles: the switching matrix comes from the
+/// Utkin–Young regular-form design on the pair `(A_m, B̂_p)` (the error dynamics on the surface
+/// under perfect model following, eq. A.5 of the derivation), then [`design_model_following`].
+/// Returns the switching-surface design (regular form, placement, uncontrollable modes) with
+/// the controller design (Erzberger residuals, sliding eigenvalues on model and plant).
+///
+/// # Errors
+/// Errors of the switching-surface design (e.g. [`DesignError::UncontrollableModeMoved`], or
+/// [`DesignError::Unstabilisable`] when `(A_m, B̂_p)` has an uncontrollable mode with
+/// `Re λ ≥ 0` and `surface.placement.allow_unstabilisable` is false), and those of
+/// [`design_model_following`].
+pub fn design_model_following_from_poles(
+    plant: &UncertainPlant,
+    a_m: MatRef<'_, f64>,
+    b_m: MatRef<'_, f64>,
+    poles: &[num_complex::Complex64],
+    surface: &SwitchingSurfaceOptions,
+    options: &ModelFollowingOptions,
+) -> Result<(SwitchingSurface, ModelFollowingDesign), ControlError> {
+    let switching = design_switching_surface(a_m, plant.nominal().b(), poles, surface)?;
+    let design = design_model_following(plant, a_m, b_m, switching.c(), options)?;
+    Ok((switching, design))
 }
 
 impl ModelFollowingDesign {

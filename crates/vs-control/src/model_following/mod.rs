@@ -10,5 +10,7 @@
 pub mod design;
 pub mod law;
 
-pub use design::{ModelFollowingDesign, UncertainPlant, design_model_following};
+pub use design::{
+    ModelFollowingDesign, UncertainPlant, design_model_following, design_model_following_from_poles,
+};
 pub use law::{ModelFollowingController, ModelFollowingMeasurement, SwitchingFunction};

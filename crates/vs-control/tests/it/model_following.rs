@@ -199,3 +199,78 @@ fn boundary_layer_saturates() {
     assert_eq!(SwitchingFunction::Sign.apply(-1e-300), -1.0);
     assert_eq!(SwitchingFunction::Sign.apply(0.0), 0.0);
 }
+
+#[test]
+fn design_from_poles_gives_the_requested_sliding_motion() {
+    use vs_control::model_following::design_model_following_from_poles;
+    use vs_design::Complex64;
+    use vs_design::dense::relative_spectrum_distance;
+    use vs_design::switching_surface::SwitchingSurfaceOptions;
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let a_m: SMatrix<f64, N, N> = random_matrix(&mut rng, 2.0);
+    let b_hat = SMatrix::<f64, N, M>::from_row_slice(&[0.0, 0.0, 0.0, 0.0, 1.0, 0.2, -0.3, 1.5]);
+    let b_m = SMatrix::<f64, N, 1>::from_row_slice(&[0.0, 0.0, 1.0, 0.5]);
+    let d = SMatrix::<f64, N, 1>::from_row_slice(&[1.0, 0.0, 0.0, 0.0]);
+    let plant = UncertainPlant::with_relative_bounds(
+        from_static(&a_m),
+        from_static(&b_hat),
+        from_static(&d),
+        0.1,
+        0.05,
+        vec![0.1],
+    )
+    .unwrap();
+    let poles = [Complex64::new(-2.0, 1.0), Complex64::new(-2.0, -1.0)];
+    let (surface, design) = design_model_following_from_poles(
+        &plant,
+        from_static(&a_m).as_ref(),
+        from_static(&b_m).as_ref(),
+        &poles,
+        &SwitchingSurfaceOptions::default(),
+        &ModelFollowingOptions::default(),
+    )
+    .unwrap();
+    // The sliding eigenvalues recomputed from the final C on (A_m, B̂_p) (an eigenvalue
+    // computation independent of the placement) are the requested ones.
+    let s = design.sliding_on_model().sliding_eigenvalues();
+    assert!(relative_spectrum_distance(s, &poles) < 1e-8, "{s:?}");
+    assert_eq!(surface.c(), design.c());
+}
+
+#[test]
+fn design_from_poles_refuses_paper_a_full_model() {
+    use vs_control::model_following::design_model_following_from_poles;
+    use vs_design::Complex64;
+    use vs_design::switching_surface::SwitchingSurfaceOptions;
+    use vs_plant::models::paper_a::{paper_a_model, paper_a_plant};
+    // The 5-state reference model duplicates the speed (x2 − x3 never moves: an
+    // uncontrollable mode at 0), so a design on the full pair is refused as unstabilisable.
+    let plant_ss = paper_a_plant().unwrap();
+    let model = paper_a_model().unwrap();
+    let plant = UncertainPlant::with_relative_bounds(
+        plant_ss.a().to_owned(),
+        plant_ss.b().to_owned(),
+        Mat::from_fn(5, 1, |i, _| if i == 0 { 1.0 } else { 0.0 }),
+        0.2,
+        0.1,
+        vec![0.2],
+    )
+    .unwrap();
+    let poles = [-4.0, -6.0].map(|p| Complex64::new(p, 0.0));
+    let err = design_model_following_from_poles(
+        &plant,
+        model.a(),
+        model.b(),
+        &poles,
+        &SwitchingSurfaceOptions::default(),
+        &ModelFollowingOptions::default(),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            ControlError::Design(vs_design::DesignError::Unstabilisable { .. })
+        ),
+        "{err:?}"
+    );
+}

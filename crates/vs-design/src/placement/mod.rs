@@ -86,7 +86,8 @@ pub struct PlacementOptions {
     pub max_condition: f64,
     /// Most sweeps of the robust method over all eigenvectors. Default 50; must be at least 1.
     pub max_sweeps: usize,
-    /// Accept an uncontrollable mode with `Re λ ≥ 0` (the closed loop is then unstable).
+    /// Accept an uncontrollable mode with `Re λ ≥ −tolerance · max(1, |λ|)` (the closed loop is
+    /// then unstable or marginally stable).
     /// Default `false`: such a mode is [`DesignError::Unstabilisable`].
     pub allow_unstabilisable: bool,
     /// Refuse any pair that is not completely controllable with

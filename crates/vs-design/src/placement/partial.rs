@@ -20,7 +20,9 @@ use crate::DesignError;
 /// - `poles.len() == n_c`: all are assigned and the modes stay.
 /// - any other count is [`DesignError::PoleCountMismatch`].
 ///
-/// A mode with `Re λ ≥ 0` is [`DesignError::Unstabilisable`] unless the options allow it.
+/// A mode with `Re λ ≥ −tolerance · max(1, |λ|)` is [`DesignError::Unstabilisable`] unless
+/// the options allow it: a mode on the imaginary axis computes with a real part of rounding
+/// size and either sign, and must not pass as stable by luck.
 pub(super) fn assigned_poles(
     poles: &[Complex64],
     modes: &[Complex64],
@@ -36,7 +38,10 @@ pub(super) fn assigned_poles(
         });
     }
     if !options.allow_unstabilisable {
-        if let Some(&mode) = modes.iter().find(|m| m.re >= 0.0) {
+        if let Some(&mode) = modes
+            .iter()
+            .find(|m| m.re >= -options.tolerance * m.norm().max(1.0))
+        {
             return Err(DesignError::Unstabilisable { mode });
         }
     }
