@@ -60,6 +60,9 @@ pub fn num(x: f64, digits: usize) -> String {
     if !x.is_finite() {
         return x.to_string();
     }
+    if x.fract() == 0.0 && x.abs() < 1e6 {
+        return format!("{x:.0}");
+    }
     let mag = x.abs().log10().floor() as i32;
     if (-3..6).contains(&mag) {
         let decimals = (digits as i32 - 1 - mag).max(0) as usize;

@@ -74,6 +74,11 @@ impl Summary {
         value
     }
 
+    /// A recorded number, if present and finite.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.fields.get(name).and_then(|(v, _)| v.as_f64())
+    }
+
     /// Number of fields recorded.
     pub fn len(&self) -> usize {
         self.fields.len()

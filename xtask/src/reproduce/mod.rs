@@ -159,6 +159,9 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
         paper_b::run(&mut ctx)?;
         prefixes.push("paper_b.");
     }
+    if options.only == Only::Both {
+        findings(&mut ctx);
+    }
     let elapsed = ctx.started.elapsed().as_secs_f64();
     let summary_path = docs.join("reproduction").join("summary.json");
     if options.check {
@@ -198,4 +201,64 @@ pub fn run(options: &Options) -> Result<ExitCode, String> {
         ctx.summary.len()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The closing list of where the reproduction differs from the papers, with the numbers.
+fn findings(ctx: &mut Context) {
+    use crate::report::num;
+    let g = |k: &str| ctx.summary.get(k).map_or("—".to_string(), |v| num(v, 3));
+    let text = format!(
+        "- **Paper A, model following.** The printed matrices violate the Erzberger conditions \
+         that section 4 assumes ({} unmatched entries of A_m − A_p, residual norm {}): the plant \
+         cannot follow the model exactly, and the remaining error is the one the ideal sliding \
+         motion predicts.\n\
+         - **Paper A, switching vector.** The printed C = [−0.545, −0.398, −0.398, 1, 0] does not \
+         give the poles −4, −6 it claims: its sliding motion on the reduced model has eigenvalues \
+         {} ± {}j (unstable). The stated procedure gives C = [{}, {}, 0, 1, 0] on the reduced \
+         model (−4, −6 and the fixed field mode −1). With the printed C the simulated error grows \
+         without bound (speed error {} at 2 s in Fig. 3a, against {} with the computed C).\n\
+         - **Paper A, linearisation.** The symbolic A puts friction and back-EMF under the load \
+         speed instead of the motor speed ({} entries of the printed A_p differ from the \
+         Jacobian of eqs 1–4), and eq (1) prints K_e i_a ω for K_e i_f ω'.\n\
+         - **Paper A, describing function.** The printed quadrature term A1 has a typo (it gives a \
+         phase lead for M < 2D); the printed first-order magnitude misses a square root. The \
+         paper's K, T correspond to D/M = {} at ω = {} rad/s.\n\
+         - **Paper A, beyond the paper.** On a truth model with a real backlash gap the controller \
+         behaves like on the linear plant (settling {} s vs {} s); of {} plants inside the design \
+         bounds, {} reach the surface (median reaching time {} s).\n\
+         - **Paper B.** The printed hysteresis values and parts of the laws are unreadable; with a \
+         documented parameter set the laws zero y_m (SISO with actuator and sensor hysteresis: \
+         band entered at {} s) but ask for large commands (up to {} rad of rudder), the MIMO law \
+         holds only with exact actuator slopes, and the true output stays inside the sensor's \
+         loop ({} rad/s). A classical yaw damper with the same hysteresis leaves |y_m| up to {} \
+         rad/s.",
+        g("paper_a.erzberger.unmatched_entries"),
+        g("paper_a.erzberger.state_residual_norm"),
+        g("paper_a.switching.printed.sliding_reduced[1].re"),
+        ctx.summary
+            .get("paper_a.switching.printed.sliding_reduced[2].im")
+            .map_or("—".to_string(), |v| num(v.abs(), 3)),
+        g("paper_a.switching.c_computed[0]"),
+        g("paper_a.switching.c_computed[1]"),
+        g("paper_a.fig3a.printed_c.final_speed_error"),
+        g("paper_a.fig3a.computed_c.final_speed_error"),
+        g("paper_a.jacobian.differing_entries"),
+        g("paper_a.describing_function.implied_d_over_m"),
+        g("paper_a.describing_function.implied_omega"),
+        g("paper_a.truth.truth.settling_time_2pct"),
+        g("paper_a.truth.linear.settling_time_2pct"),
+        g("paper_a.campaign.runs"),
+        ctx.summary
+            .get("paper_a.campaign.runs")
+            .zip(ctx.summary.get("paper_a.campaign.reaching_time.missing"))
+            .map_or("—".to_string(), |(n, m)| num(n - m, 3)),
+        g("paper_a.campaign.reaching_time.median"),
+        g("paper_b.siso.perturbed.enter_time"),
+        g("paper_b.siso.perturbed.max_abs_v"),
+        g("paper_b.siso.perturbed.true_output_after_1s"),
+        g("paper_b.contrast.tail_max_abs_ym"),
+    );
+    ctx.report
+        .heading(2, "Where the reproduction differs from the papers");
+    ctx.report.para(&text);
 }

@@ -326,6 +326,35 @@ pub fn switching_vectors(ctx: &mut Context) -> Result<(), String> {
             complex_list(on_plant.sliding_eigenvalues(), 4),
         ]);
     }
+    // The same procedure on the full five-state pair (A_m, B_p), whose uncontrollable 0 mode
+    // (x2 − x3) must be explicitly allowed.
+    let full_options = SwitchingSurfaceOptions {
+        placement: vs_design::placement::PlacementOptions {
+            allow_unstabilisable: true,
+            ..Default::default()
+        },
+        ..SwitchingSurfaceOptions::default()
+    };
+    let full = design_switching_surface(model.a(), plant.b(), &poles, &full_options).map_err(e)?;
+    let scale_full = full.c()[(0, 3)];
+    let c_full = Mat::from_fn(1, 5, |_, j| full.c()[(0, j)] / scale_full);
+    let on_plant_full = sliding_mode_analysis(plant.a(), plant.b(), c_full.as_ref()).map_err(e)?;
+    for k in 0..5 {
+        ctx.summary.number(
+            format!("paper_a.switching.c_full_model[{k}]"),
+            c_full[(0, k)],
+            Check::EXACTISH,
+        );
+    }
+    let full_placement = full.placement().ok_or("no sliding subsystem")?;
+    let cstr: Vec<String> = (0..5).map(|j| num(c_full[(0, j)], 4)).collect();
+    rows.push(vec![
+        "computed on the 5-state (A_m, B_p), marginal mode allowed".into(),
+        format!("[{}]", cstr.join(", ")),
+        "—".into(),
+        complex_list(full.sliding().sliding_eigenvalues(), 4),
+        complex_list(on_plant_full.sliding_eigenvalues(), 4),
+    ]);
     let cstr: Vec<String> = c_qr.iter().map(|v| num(*v, 4)).collect();
     rows.push(vec![
         "computed, QR-based M".into(),
@@ -344,6 +373,14 @@ pub fn switching_vectors(ctx: &mut Context) -> Result<(), String> {
         ],
         &rows,
     );
+    ctx.report.para(&format!(
+        "On the full five-state pair the procedure finds the uncontrollable modes {} of \
+         (A11, A12) and, once the marginal one is explicitly allowed, splits the speed \
+         coefficient equally between x2 and x3: the printed C has exactly that structure (equal \
+         x2 and x3 entries, 0 on x5), which suggests the paper designed on the full model; its \
+         numbers still differ from what the procedure gives.",
+        complex_list(full_placement.uncontrollable_modes(), 3)
+    ));
     ctx.report.para(
         "**The printed C does not give the poles it claims.** On the reduced model it yields a \
          complex pair in the right half-plane; on the five-state pairs, eigenvalues near +1 and \
