@@ -1,9 +1,22 @@
-//! Benchmarks of the design-time algorithms.
+//! Benchmarks of the design-time algorithms: controllability of paper A's plant, pole
+//! placement (single input at n = 5, 10, 20; several inputs at n = 10, 20, 50 with m = 2
+//! and 4) on seeded random pairs, the regular form, and the backlash describing function in
+//! closed form and from a simulated element.
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use vs_benches::systems::{benchmark_poles, random_pair};
 use vs_design::controllability::{RankOptions, controllability};
 use vs_design::dense::from_rows;
+use vs_design::placement::{PlacementOptions, place_poles};
+use vs_design::regular_form::RegularForm;
+use vs_plant::describing_function::{
+    FourierConfig, backlash_describing_function, describing_function,
+};
+use vs_plant::nonlinear::Backlash;
+
+/// Seed of the random pairs (any fixed value; the same problems every run).
+const SEED: u64 = 2024;
 
 fn bench_controllability(c: &mut Criterion) {
     let a = from_rows(
@@ -30,5 +43,71 @@ fn bench_controllability(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench_controllability);
+fn bench_pole_placement(c: &mut Criterion) {
+    let mut group = c.benchmark_group("pole placement");
+    let options = PlacementOptions::default();
+    let cases = [
+        (5, 1),
+        (10, 1),
+        (20, 1),
+        (10, 2),
+        (10, 4),
+        (20, 2),
+        (20, 4),
+        (50, 2),
+        (50, 4),
+    ];
+    for (n, m) in cases {
+        let (a, b) = random_pair(n, m, SEED);
+        let poles = benchmark_poles(n);
+        group.bench_function(
+            BenchmarkId::from_parameter(format!("n={n} m={m}")),
+            |bench| {
+                bench.iter(|| {
+                    place_poles(
+                        black_box(a.as_ref()),
+                        black_box(b.as_ref()),
+                        &poles,
+                        &options,
+                    )
+                })
+            },
+        );
+    }
+    group.finish();
+}
+
+fn bench_regular_form(c: &mut Criterion) {
+    let mut group = c.benchmark_group("regular form");
+    for (n, m) in [(5, 1), (20, 2), (50, 4)] {
+        let (a, b) = random_pair(n, m, SEED);
+        group.bench_function(
+            BenchmarkId::from_parameter(format!("n={n} m={m}")),
+            |bench| {
+                bench.iter(|| RegularForm::from_qr(black_box(a.as_ref()), black_box(b.as_ref())))
+            },
+        );
+    }
+    group.finish();
+}
+
+fn bench_describing_function(c: &mut Criterion) {
+    let mut group = c.benchmark_group("describing function");
+    group.bench_function("backlash closed form", |bench| {
+        bench.iter(|| backlash_describing_function(black_box(0.1), 1.0, black_box(1.0)))
+    });
+    let mut element = Backlash::new(0.1, 1.0, 0.0, 0.0).unwrap_or_else(|e| panic!("{e}"));
+    group.bench_function("backlash simulated, 4096 samples x 3 periods", |bench| {
+        bench.iter(|| describing_function(&mut element, black_box(1.0), FourierConfig::default()))
+    });
+    group.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_controllability,
+    bench_pole_placement,
+    bench_regular_form,
+    bench_describing_function
+);
 criterion_main!(benches);

@@ -1,1 +1,12 @@
-//! Shared set-ups for the criterion benchmarks of the workspace.
+//! Shared set-ups for the criterion benchmarks of the workspace: paper A's closed loop in
+//! its library forms (exact ZOH as built by `vs_sim::scenarios::paper_a`, RK4, with an
+//! actuator backlash), a hand-written straight-line baseline of the same loop, a seeded
+//! campaign of paper-A runs, and seeded random pairs (A, B) for the design benchmarks.
+//!
+//! Every set-up returns `vs_sim::SimError` rather than panicking, so benchmarks, examples
+//! and tests share one code path.
+
+pub mod baseline;
+pub mod campaign;
+pub mod loops;
+pub mod systems;

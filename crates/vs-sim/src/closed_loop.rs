@@ -18,7 +18,10 @@
 //! (`k` a multiple of `T_c / h`) the controller updates and its output v is held; the
 //! actuator bank maps the held v to u; the row is recorded (every `decimation` steps); then
 //! plant and model advance to `t_{k+1}` with u, r(t_k) and the disturbance d(t_k) held.
-//! The loop allocates nothing: states are `SVector`s, the trace is pre-allocated.
+//! The loop allocates nothing: states are `SVector`s, the trace is pre-allocated. The same
+//! steps run without a trace through [`ClosedLoop::start`], [`ClosedLoop::step`] and
+//! [`ClosedLoop::run_without_trace`], for benchmarks and campaigns that need only final
+//! states.
 
 use nalgebra::SVector;
 use vs_control::{Controller, LoopMeasurement};
@@ -78,6 +81,55 @@ pub struct ClosedLoop<
     pub controller: Ctrl,
 }
 
+/// Where a loop stands between two grid instants, for stepping it without a trace
+/// ([`ClosedLoop::start`], [`ClosedLoop::step`], [`ClosedLoop::run_without_trace`]): the
+/// index k of the next grid instant `t_k = k h`, the states `x_p(t_k)` and `x_m(t_k)`, and the
+/// controller output v and actuator output u applied over the last step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopState<const NP: usize, const NM: usize, const M: usize> {
+    step_index: usize,
+    step: f64,
+    sample_ratio: usize,
+    plant_state: SVector<f64, NP>,
+    model_state: SVector<f64, NM>,
+    controller_output: SVector<f64, M>,
+    actuator_output: SVector<f64, M>,
+}
+
+impl<const NP: usize, const NM: usize, const M: usize> LoopState<NP, NM, M> {
+    /// The index k of the next grid instant.
+    pub fn step_index(&self) -> usize {
+        self.step_index
+    }
+    /// The next grid instant `t_k = k h`.
+    pub fn time(&self) -> f64 {
+        self.step_index as f64 * self.step
+    }
+    /// The plant state `x_p(t_k)`.
+    pub fn plant_state(&self) -> &SVector<f64, NP> {
+        &self.plant_state
+    }
+    /// The reference-model state `x_m(t_k)`.
+    pub fn model_state(&self) -> &SVector<f64, NM> {
+        &self.model_state
+    }
+    /// The controller output v held over the last step (zero before the first step).
+    pub fn controller_output(&self) -> &SVector<f64, M> {
+        &self.controller_output
+    }
+    /// The actuator output u applied over the last step (zero before the first step).
+    pub fn actuator_output(&self) -> &SVector<f64, M> {
+        &self.actuator_output
+    }
+}
+
+/// What a grid instant produced besides the new v and u: the reference and the measured
+/// output, which a trace records.
+struct Sampled<const R: usize, const P: usize> {
+    reference: SVector<f64, R>,
+    measured_output: SVector<f64, P>,
+}
+
 impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, const R: usize>
     ClosedLoop<Plant, Model, Actuator, Sensor, Ctrl, NP, NM, R>
 {
@@ -105,16 +157,8 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
         Sensor: ElementBank<P>,
         Ctrl: Controller<Measurement = LoopMeasurement<NM, P, R>, Output = SVector<f64, M>>,
     {
-        let h = self.plant.step_size();
-        let model_step = self.model.step_size();
-        if (model_step - h).abs() > PERIOD_TOLERANCE * h {
-            return Err(SimError::StepMismatch {
-                block: self.model.name(),
-                step: model_step,
-                expected: h,
-            });
-        }
-        let n_steps = grid_steps(config.horizon, h)?;
+        self.check_steps()?;
+        let n_steps = grid_steps(config.horizon, self.plant.step_size())?;
         if config.decimation == 0 {
             return Err(SimError::InvalidParameter {
                 name: "decimation",
@@ -122,7 +166,7 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
                 requirement: "at least 1",
             });
         }
-        let ratio = sample_ratio(self.controller.sample_period(), h)?;
+        let mut state = self.start()?;
 
         let diagnostic_names = self.controller.diagnostic_names();
         let mut names = vec!["t".to_owned()];
@@ -140,43 +184,19 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
         let mut row = vec![0.0; trace.names().len()];
         let mut diagnostics = vec![0.0; diagnostic_names.len()];
 
-        self.controller.reset();
-        self.actuator.reset();
-        self.sensor.reset();
-        let mut xp = self.plant_initial;
-        let mut xm = self.model_initial;
-        let mut v = SVector::<f64, M>::zeros();
-        let mut u = SVector::<f64, M>::zeros();
-        let no_disturbance = SVector::<f64, NM>::zeros();
-
         for k in 0..=n_steps {
-            let t = k as f64 * h;
-            let r = SVector::<f64, R>::from_fn(|i, _| self.reference[i].value(t));
-            let y = self.plant.output(t, &xp, &u);
-            let ym = self.sensor.step(&y);
-            if k % ratio == 0 {
-                let measurement = LoopMeasurement {
-                    time: t,
-                    reference: r,
-                    model_state: xm,
-                    measured_output: ym,
-                };
-                v = self.controller.update(&measurement);
-                check_finite(t, "controller", v.as_slice())?;
-                self.controller.diagnostics(&mut diagnostics);
-            }
-            u = self.actuator.step(&v);
-            check_finite(t, "actuator", u.as_slice())?;
+            let t = state.time();
+            let sampled = self.sample(&mut state, Some(&mut diagnostics))?;
             if k % config.decimation == 0 {
                 let mut j = 0;
                 let parts: [&[f64]; 8] = [
                     &[t],
-                    r.as_slice(),
-                    xm.as_slice(),
-                    xp.as_slice(),
-                    ym.as_slice(),
-                    v.as_slice(),
-                    u.as_slice(),
+                    sampled.reference.as_slice(),
+                    state.model_state.as_slice(),
+                    state.plant_state.as_slice(),
+                    sampled.measured_output.as_slice(),
+                    state.controller_output.as_slice(),
+                    state.actuator_output.as_slice(),
                     &diagnostics,
                 ];
                 for part in parts {
@@ -188,17 +208,191 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
             if k == n_steps {
                 break;
             }
-            let mut d = SVector::<f64, NP>::zeros();
-            for disturbance in &self.disturbances {
-                d += disturbance.value(t);
-            }
-            self.plant.advance(t, &mut xp, &u, &d);
-            self.model.advance(t, &mut xm, &r, &no_disturbance);
-            let t_next = (k + 1) as f64 * h;
-            check_finite(t_next, self.plant.name(), xp.as_slice())?;
-            check_finite(t_next, self.model.name(), xm.as_slice())?;
+            self.advance_blocks(&mut state, &sampled.reference)?;
         }
         Ok(trace)
+    }
+
+    /// Checks the block steps and the controller period, resets the controller, the actuator
+    /// and the sensor, and returns the state at `t_0 = 0` (the initial states, v = u = 0),
+    /// ready for [`ClosedLoop::step`].
+    ///
+    /// # Errors
+    /// [`SimError::StepMismatch`] when plant and model steps differ;
+    /// [`SimError::InvalidParameter`] or [`SimError::PeriodNotMultiple`] for a controller
+    /// period that is not a positive integer multiple of the step.
+    pub fn start<const M: usize, const P: usize>(
+        &mut self,
+    ) -> Result<LoopState<NP, NM, M>, SimError>
+    where
+        Plant: Propagator<NP, M, P>,
+        Model: Propagator<NM, R, NM>,
+        Actuator: ElementBank<M>,
+        Sensor: ElementBank<P>,
+        Ctrl: Controller<Measurement = LoopMeasurement<NM, P, R>, Output = SVector<f64, M>>,
+    {
+        self.check_steps()?;
+        let step = self.plant.step_size();
+        let sample_ratio = sample_ratio(self.controller.sample_period(), step)?;
+        self.controller.reset();
+        self.actuator.reset();
+        self.sensor.reset();
+        Ok(LoopState {
+            step_index: 0,
+            step,
+            sample_ratio,
+            plant_state: self.plant_initial,
+            model_state: self.model_initial,
+            controller_output: SVector::zeros(),
+            actuator_output: SVector::zeros(),
+        })
+    }
+
+    /// Advances the loop by one grid step without recording anything: the work of the grid
+    /// instant `t_k` (sensor, controller if `t_k` is a sample instant, actuator), then plant
+    /// and model to `t_{k+1}`, exactly as [`ClosedLoop::run`] does between two rows. The
+    /// controller's diagnostics are not read. Allocates nothing.
+    ///
+    /// `state` must come from [`ClosedLoop::start`] of this loop (it carries the step and
+    /// the controller's period in steps).
+    ///
+    /// # Errors
+    /// [`SimError::NonFiniteState`] when a controller output, an actuator output or a plant
+    /// or model state turns non-finite.
+    #[inline]
+    pub fn step<const M: usize, const P: usize>(
+        &mut self,
+        state: &mut LoopState<NP, NM, M>,
+    ) -> Result<(), SimError>
+    where
+        Plant: Propagator<NP, M, P>,
+        Model: Propagator<NM, R, NM>,
+        Actuator: ElementBank<M>,
+        Sensor: ElementBank<P>,
+        Ctrl: Controller<Measurement = LoopMeasurement<NM, P, R>, Output = SVector<f64, M>>,
+    {
+        let sampled = self.sample(state, None)?;
+        self.advance_blocks(state, &sampled.reference)
+    }
+
+    /// Runs the loop from the initial states to the first grid time at or after `horizon`
+    /// (the grid of [`RunConfig::horizon`]) without recording, and returns the final state:
+    /// the states at `t_n`, and v and u of the last step `[t_{n−1}, t_n]`. The states equal
+    /// the last row of [`ClosedLoop::run`] over the same horizon. Allocates nothing.
+    ///
+    /// # Errors
+    /// As [`ClosedLoop::start`]; [`SimError::InvalidParameter`] for a bad horizon; as
+    /// [`ClosedLoop::step`].
+    pub fn run_without_trace<const M: usize, const P: usize>(
+        &mut self,
+        horizon: f64,
+    ) -> Result<LoopState<NP, NM, M>, SimError>
+    where
+        Plant: Propagator<NP, M, P>,
+        Model: Propagator<NM, R, NM>,
+        Actuator: ElementBank<M>,
+        Sensor: ElementBank<P>,
+        Ctrl: Controller<Measurement = LoopMeasurement<NM, P, R>, Output = SVector<f64, M>>,
+    {
+        self.check_steps()?;
+        let n_steps = grid_steps(horizon, self.plant.step_size())?;
+        let mut state = self.start()?;
+        for _ in 0..n_steps {
+            self.step(&mut state)?;
+        }
+        Ok(state)
+    }
+
+    /// Refuses a model whose step differs from the plant's.
+    fn check_steps<const M: usize, const P: usize>(&self) -> Result<(), SimError>
+    where
+        Plant: Propagator<NP, M, P>,
+        Model: Propagator<NM, R, NM>,
+    {
+        let h = self.plant.step_size();
+        let model_step = self.model.step_size();
+        if (model_step - h).abs() > PERIOD_TOLERANCE * h {
+            return Err(SimError::StepMismatch {
+                block: self.model.name(),
+                step: model_step,
+                expected: h,
+            });
+        }
+        Ok(())
+    }
+
+    /// The grid instant `t_k`: sensor, controller (at a sample instant, then its diagnostics
+    /// into `diagnostics` if given), actuator. Updates v and u in `state`.
+    #[inline]
+    fn sample<const M: usize, const P: usize>(
+        &mut self,
+        state: &mut LoopState<NP, NM, M>,
+        diagnostics: Option<&mut [f64]>,
+    ) -> Result<Sampled<R, P>, SimError>
+    where
+        Plant: Propagator<NP, M, P>,
+        Actuator: ElementBank<M>,
+        Sensor: ElementBank<P>,
+        Ctrl: Controller<Measurement = LoopMeasurement<NM, P, R>, Output = SVector<f64, M>>,
+    {
+        let k = state.step_index;
+        let t = state.time();
+        let reference = SVector::<f64, R>::from_fn(|i, _| self.reference[i].value(t));
+        let y = self
+            .plant
+            .output(t, &state.plant_state, &state.actuator_output);
+        let measured_output = self.sensor.step(&y);
+        if k % state.sample_ratio == 0 {
+            let measurement = LoopMeasurement {
+                time: t,
+                reference,
+                model_state: state.model_state,
+                measured_output,
+            };
+            state.controller_output = self.controller.update(&measurement);
+            check_finite(t, "controller", state.controller_output.as_slice())?;
+            if let Some(out) = diagnostics {
+                self.controller.diagnostics(out);
+            }
+        }
+        state.actuator_output = self.actuator.step(&state.controller_output);
+        check_finite(t, "actuator", state.actuator_output.as_slice())?;
+        Ok(Sampled {
+            reference,
+            measured_output,
+        })
+    }
+
+    /// Plant and model from `t_k` to `t_{k+1}` with u, r(t_k) and the disturbance d(t_k)
+    /// held.
+    #[inline]
+    fn advance_blocks<const M: usize, const P: usize>(
+        &self,
+        state: &mut LoopState<NP, NM, M>,
+        reference: &SVector<f64, R>,
+    ) -> Result<(), SimError>
+    where
+        Plant: Propagator<NP, M, P>,
+        Model: Propagator<NM, R, NM>,
+    {
+        let t = state.time();
+        let mut d = SVector::<f64, NP>::zeros();
+        for disturbance in &self.disturbances {
+            d += disturbance.value(t);
+        }
+        self.plant
+            .advance(t, &mut state.plant_state, &state.actuator_output, &d);
+        self.model.advance(
+            t,
+            &mut state.model_state,
+            reference,
+            &SVector::<f64, NM>::zeros(),
+        );
+        state.step_index += 1;
+        let t_next = state.time();
+        check_finite(t_next, self.plant.name(), state.plant_state.as_slice())?;
+        check_finite(t_next, self.model.name(), state.model_state.as_slice())?;
+        Ok(())
     }
 }
 

@@ -79,3 +79,26 @@ fn run_allocations_do_not_grow_with_the_horizon() {
     assert!(short > 0, "the counter sees the set-up allocations");
     assert_eq!(short, long);
 }
+
+#[test]
+fn paper_a_loop_steps_without_allocating() {
+    use vs_sim::scenarios::paper_a::{PaperAConfig, paper_a_loop};
+    let mut sim = paper_a_loop(&PaperAConfig::figure_3a().unwrap()).unwrap();
+    let mut state = sim.start().unwrap();
+    // The full Fig. 3a horizon, 2 s at h = 1e-4 s: 20,000 closed-loop steps with the
+    // reference model, the VSMFC, the disturbance term and both exact-ZOH blocks.
+    let before = ALLOCATIONS.with(Cell::get);
+    for _ in 0..20_000 {
+        sim.step(&mut state).unwrap();
+    }
+    let after = ALLOCATIONS.with(Cell::get);
+    assert_eq!(after - before, 0, "allocations in 20,000 steps");
+    assert_eq!(state.step_index(), 20_000);
+    // The whole of run_without_trace (checks, reset, 20,000 steps) allocates nothing either:
+    // there is no trace and no column names.
+    let before = ALLOCATIONS.with(Cell::get);
+    let end = sim.run_without_trace(2.0).unwrap();
+    let after = ALLOCATIONS.with(Cell::get);
+    assert_eq!(after - before, 0, "allocations of run_without_trace");
+    assert_eq!(end, state);
+}

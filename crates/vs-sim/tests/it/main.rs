@@ -9,3 +9,4 @@ mod integration;
 mod loops;
 mod paper_a;
 mod run_errors;
+mod stepping;

@@ -1,0 +1,27 @@
+//! Monte Carlo throughput: closed-loop steps per second over a seeded campaign of paper-A
+//! runs (Fig. 3a, 20,000 steps each) on a local pool of 1 and of 2 threads.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use std::hint::black_box;
+use vs_benches::campaign::{STEPS_PER_RUN, run_campaign};
+use vs_benches::loops::paper_a_zoh_loop;
+
+/// Runs per benchmark iteration: enough to keep both threads busy, short enough for
+/// criterion to take its samples.
+const RUNS: u64 = 200;
+
+fn bench_campaign(c: &mut Criterion) {
+    let base = paper_a_zoh_loop().unwrap_or_else(|e| panic!("benchmark set-up failed: {e}"));
+    let mut group = c.benchmark_group("monte carlo paper A");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(RUNS * STEPS_PER_RUN));
+    for threads in [1, 2] {
+        group.bench_function(format!("{RUNS} runs, {threads} thread(s)"), |b| {
+            b.iter(|| run_campaign(&base, black_box(RUNS), 7, threads))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_campaign);
+criterion_main!(benches);
