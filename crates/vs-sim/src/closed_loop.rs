@@ -380,14 +380,16 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
         for disturbance in &self.disturbances {
             d += disturbance.value(t);
         }
-        self.plant
-            .advance(t, &mut state.plant_state, &state.actuator_output, &d);
-        self.model.advance(
-            t,
-            &mut state.model_state,
-            reference,
-            &SVector::<f64, NM>::zeros(),
-        );
+        // A zero derivative term adds nothing: skip its product (paper A with F = 0).
+        if d.iter().all(|&value| value == 0.0) {
+            self.plant
+                .advance_undisturbed(t, &mut state.plant_state, &state.actuator_output);
+        } else {
+            self.plant
+                .advance(t, &mut state.plant_state, &state.actuator_output, &d);
+        }
+        self.model
+            .advance_undisturbed(t, &mut state.model_state, reference);
         state.step_index += 1;
         let t_next = state.time();
         check_finite(t_next, self.plant.name(), state.plant_state.as_slice())?;

@@ -32,6 +32,12 @@ pub trait Propagator<const N: usize, const M: usize, const P: usize> {
     fn advance(&self, t: f64, x: &mut SVector<f64, N>, u: &SVector<f64, M>, d: &SVector<f64, N>);
     /// The block's output at `(t, x, u)`.
     fn output(&self, t: f64, x: &SVector<f64, N>, u: &SVector<f64, M>) -> SVector<f64, P>;
+    /// Advances `x` from `t` to `t + h` with `u` held and no derivative term (`d = 0`).
+    /// The default calls [`Propagator::advance`] with `d = 0`; [`ExactZoh`] skips its `Ψ d`.
+    #[inline]
+    fn advance_undisturbed(&self, t: f64, x: &mut SVector<f64, N>, u: &SVector<f64, M>) {
+        self.advance(t, x, u, &SVector::zeros());
+    }
 }
 
 /// Checks that a step is finite and positive.
@@ -157,6 +163,8 @@ pub struct ExactZoh<const N: usize, const M: usize, const P: usize> {
     step: f64,
     c: SMatrix<f64, P, N>,
     d: SMatrix<f64, P, M>,
+    /// `C = I` (so `P = N`) and `D = 0`: the output is the state, copied without a product.
+    output_is_state: bool,
     segments: Vec<ZohSegment<N, M>>,
 }
 
@@ -216,11 +224,21 @@ impl<const N: usize, const M: usize, const P: usize> ExactZoh<N, M, P> {
             previous = change.time;
             segments.push(discretise(change.time, &change.a, &change.b, step)?);
         }
+        let c = *block.c();
+        let d = *block.d();
+        let output_is_state = P == N
+            && c.iter().enumerate().all(|(index, &value)| {
+                // Column-major: entry (i, j) sits at index i + j P.
+                let (i, j) = (index % P, index / P);
+                value == if i == j { 1.0 } else { 0.0 }
+            })
+            && d.iter().all(|&value| value == 0.0);
         Ok(Self {
             name,
             step,
-            c: *block.c(),
-            d: *block.d(),
+            c,
+            d,
+            output_is_state,
             segments,
         })
     }
@@ -285,14 +303,26 @@ impl<const N: usize, const M: usize, const P: usize> Propagator<N, M, P> for Exa
     fn step_size(&self) -> f64 {
         self.step
     }
-    #[inline]
+    // Always inlined: a call per block and step costs as much as the products themselves
+    // at paper A's size (measured with callgrind on the Fig. 3a loop).
+    #[inline(always)]
     fn advance(&self, t: f64, x: &mut SVector<f64, N>, u: &SVector<f64, M>, d: &SVector<f64, N>) {
         let s = self.segment_at(t);
         *x = s.phi * *x + s.gamma * u + s.psi * d;
     }
+    #[inline(always)]
+    fn advance_undisturbed(&self, t: f64, x: &mut SVector<f64, N>, u: &SVector<f64, M>) {
+        let s = self.segment_at(t);
+        *x = s.phi * *x + s.gamma * u;
+    }
     #[inline]
     fn output(&self, _t: f64, x: &SVector<f64, N>, u: &SVector<f64, M>) -> SVector<f64, P> {
-        self.c * x + self.d * u
+        if self.output_is_state {
+            // P = N here: the same numbers as C x + D u with C = I, D = 0.
+            SVector::<f64, P>::from_fn(|i, _| x[i])
+        } else {
+            self.c * x + self.d * u
+        }
     }
 }
 

@@ -201,16 +201,22 @@ impl Signal {
                 width,
                 low,
                 high,
-            } => {
-                if t < *start {
-                    *low
-                } else if (t - start).rem_euclid(*period) < *width {
-                    *high
-                } else {
-                    *low
-                }
-            }
+            } => pulse_value(t, *start, *period, *width, *low, *high),
         }
+    }
+}
+
+/// The pulse train's value, out of line: its floating-point remainder must not be inlined
+/// into [`Signal::value`], where the optimiser would evaluate it speculatively (a libm
+/// `fmod`, about a hundred instructions) for every shape at every step of a loop.
+#[inline(never)]
+fn pulse_value(t: f64, start: f64, period: f64, width: f64, low: f64, high: f64) -> f64 {
+    if t < start {
+        low
+    } else if (t - start).rem_euclid(period) < width {
+        high
+    } else {
+        low
     }
 }
 
