@@ -5,10 +5,10 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use vs_benches::systems::{benchmark_poles, random_pair};
+use vs_benches::systems::{placement_options, random_pair, shifted_poles};
 use vs_design::controllability::{RankOptions, controllability};
 use vs_design::dense::from_rows;
-use vs_design::placement::{PlacementOptions, place_poles};
+use vs_design::placement::place_poles;
 use vs_design::regular_form::RegularForm;
 use vs_plant::describing_function::{
     FourierConfig, backlash_describing_function, describing_function,
@@ -45,7 +45,6 @@ fn bench_controllability(c: &mut Criterion) {
 
 fn bench_pole_placement(c: &mut Criterion) {
     let mut group = c.benchmark_group("pole placement");
-    let options = PlacementOptions::default();
     let cases = [
         (5, 1),
         (10, 1),
@@ -59,7 +58,8 @@ fn bench_pole_placement(c: &mut Criterion) {
     ];
     for (n, m) in cases {
         let (a, b) = random_pair(n, m, SEED);
-        let poles = benchmark_poles(n);
+        let poles = shifted_poles(&a, 1.0).unwrap_or_else(|e| panic!("{e}"));
+        let options = placement_options(m);
         group.bench_function(
             BenchmarkId::from_parameter(format!("n={n} m={m}")),
             |bench| {

@@ -1,7 +1,10 @@
-//! Seeded random pairs (A, B) and pole sets for the design-time benchmarks (pole placement
+//! Seeded random pairs (A, B) and pole requests for the design-time benchmarks (pole placement
 //! and regular form at n = 5 … 50), drawn from the SplitMix64 stream of
 //! [`crate::campaign::splitmix64`] so that every run benchmarks the same problems.
 
+use vs_design::DesignError;
+use vs_design::dense::eigenvalues;
+use vs_design::placement::PlacementOptions;
 use vs_design::{Complex64, Mat};
 
 use crate::campaign::uniform_symmetric;
@@ -20,25 +23,32 @@ pub fn random_pair(n: usize, m: usize, seed: u64) -> (Mat<f64>, Mat<f64>) {
     (a, b)
 }
 
-/// n poles: conjugate pairs `−σ_k ± i ω_k` with σ_k from 1 to 2 and ω_k from 0.5 to 1.5,
-/// and one real pole −1.5 when n is odd; distinct, in a disc of radius ≈ 2.5 (the scale of
-/// the random A), so placement is well posed at every n of the benchmarks.
-pub fn benchmark_poles(n: usize) -> Vec<Complex64> {
-    let pairs = n / 2;
-    let mut poles = Vec::with_capacity(n);
-    for k in 0..pairs {
-        let f = if pairs > 1 {
-            k as f64 / (pairs - 1) as f64
-        } else {
-            0.0
-        };
-        let sigma = 1.0 + f;
-        let omega = 0.5 + f;
-        poles.push(Complex64::new(-sigma, omega));
-        poles.push(Complex64::new(-sigma, -omega));
+/// The placement options of the benchmarks: the defaults, except that a single-input
+/// problem accepts any eigenvector condition. With one input the closed-loop eigenvectors
+/// are fixed by the poles, and for random pairs their condition grows like 10^(n/1.5) (≈ 5e14
+/// at n = 20), above the default limit of 1e12, while the poles are still placed within the
+/// default accuracy of 1e-6.
+pub fn placement_options(n_inputs: usize) -> PlacementOptions {
+    if n_inputs == 1 {
+        PlacementOptions {
+            max_condition: f64::INFINITY,
+            ..PlacementOptions::default()
+        }
+    } else {
+        PlacementOptions::default()
     }
-    if n % 2 == 1 {
-        poles.push(Complex64::new(-1.5, 0.0));
-    }
-    poles
+}
+
+/// The open-loop eigenvalues of `a` moved left by `shift`: a request whose closed-loop
+/// eigenvectors stay close to the open-loop ones, the well-posed single-input problem at
+/// n = 20 (clustered requests are not: their sensitivity to rounding grows like the
+/// eigenvector condition).
+///
+/// # Errors
+/// [`DesignError`] if the eigenvalue iteration fails.
+pub fn shifted_poles(a: &Mat<f64>, shift: f64) -> Result<Vec<Complex64>, DesignError> {
+    Ok(eigenvalues(a.as_ref())?
+        .into_iter()
+        .map(|l| l - shift)
+        .collect())
 }

@@ -3,9 +3,10 @@
 
 use vs_benches::campaign::{run_campaign, run_one, uniform_symmetric};
 use vs_benches::loops::{paper_a_backlash_loop, paper_a_rk4_loop, paper_a_zoh_loop};
-use vs_benches::systems::{benchmark_poles, random_pair};
+use vs_benches::systems::placement_options;
+use vs_benches::systems::{random_pair, shifted_poles};
 use vs_design::dense::{eigenvalues, relative_spectrum_distance};
-use vs_design::placement::{PlacementOptions, place_poles};
+use vs_design::placement::place_poles;
 use vs_sim::SimError;
 
 #[test]
@@ -53,15 +54,29 @@ fn campaign_is_reproducible_and_thread_count_free() {
 
 #[test]
 fn design_benchmark_problems_are_placed_accurately() {
-    for (n, m) in [(5, 1), (10, 1), (20, 1), (10, 2), (20, 4), (50, 2), (50, 4)] {
+    for (n, m) in [
+        (5, 1),
+        (10, 1),
+        (20, 1),
+        (10, 2),
+        (10, 4),
+        (20, 2),
+        (20, 4),
+        (50, 2),
+        (50, 4),
+    ] {
         let (a, b) = random_pair(n, m, 2024);
-        let poles = benchmark_poles(n);
-        let p = place_poles(a.as_ref(), b.as_ref(), &poles, &PlacementOptions::default())
+        let poles = shifted_poles(&a, 1.0).unwrap();
+        let p = place_poles(a.as_ref(), b.as_ref(), &poles, &placement_options(m))
             .unwrap_or_else(|e| panic!("n={n} m={m}: {e}"));
         // Recompute eig(A − B K) here and compare with the request.
         let closed = &a - &b * p.gain();
         let achieved = eigenvalues(closed.as_ref()).unwrap();
         let distance = relative_spectrum_distance(&achieved, &poles);
         assert!(distance < 1e-6, "n={n} m={m}: {distance}");
+        eprintln!(
+            "n={n} m={m}: accuracy {:.2e}, recomputed {distance:.2e}",
+            p.accuracy()
+        );
     }
 }
