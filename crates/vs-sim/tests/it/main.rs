@@ -13,3 +13,4 @@ mod paper_a;
 mod paper_a_truth;
 mod paper_b;
 mod run_errors;
+mod stepping;
