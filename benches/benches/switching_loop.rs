@@ -2,7 +2,9 @@
 //! step with exact ZOH, with RK4 and with an actuator backlash, the hand-written baseline of
 //! the same step, and the full Fig. 3a scenario (2 s at 1e-4 s, 20,000 steps) on both paths.
 //!
-//! Paper B's observer-based law is not benchmarked here yet: it is not in the library.
+//! Paper B's observer-based laws (n = 4 plant, a 3-state observer): the sensor-only law
+//! (Theorem 4.1) and the actuator-and-sensor law (Theorem 5.1) with its hysteresis-aware
+//! choice of the command, one controller update each.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
@@ -27,6 +29,36 @@ fn bench_controller_step(c: &mut Criterion) {
     };
     c.bench_function("controller step/paper A VSMFC n=5", |b| {
         b.iter(|| controller.control(black_box(&meas)))
+    });
+}
+
+fn bench_paper_b_controller_step(c: &mut Criterion) {
+    use vs_control::{Controller, LoopMeasurement};
+    use vs_sim::scenarios::paper_b::{PaperBConfig, Variation, sensor_only_loop, siso_loop};
+    let config = PaperBConfig::demonstration(Variation::Perturbed);
+    let mut sensor_only = sensor_only_loop(&config)
+        .unwrap_or_else(|e| fail(e))
+        .controller;
+    let mut siso = siso_loop(&config).unwrap_or_else(|e| fail(e)).controller;
+    // Alternate the measured yaw rate about the band so that both branches of the laws run.
+    let measurement = |k: u64| LoopMeasurement {
+        time: 0.0,
+        reference: SVector::<f64, 0>::zeros(),
+        model_state: SVector::<f64, 0>::zeros(),
+        measured_output: SVector::<f64, 1>::new(if k % 2 == 0 { 0.03 } else { -0.01 }),
+    };
+    let mut k = 0u64;
+    c.bench_function("controller step/paper B sensor-only law n=4", |b| {
+        b.iter(|| {
+            k += 1;
+            sensor_only.update(black_box(&measurement(k)))
+        })
+    });
+    c.bench_function("controller step/paper B actuator+sensor law n=4", |b| {
+        b.iter(|| {
+            k += 1;
+            siso.update(black_box(&measurement(k)))
+        })
     });
 }
 
@@ -88,6 +120,7 @@ fn bench_scenario(c: &mut Criterion) {
 criterion_group!(
     benches,
     bench_controller_step,
+    bench_paper_b_controller_step,
     bench_closed_loop_step,
     bench_scenario
 );
