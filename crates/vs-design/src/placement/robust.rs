@@ -85,13 +85,16 @@ pub(super) fn knv0(
 
     let (mut best_condition, mut log_det) = condition_and_log_det(x.as_ref())?;
     let mut best = x.clone();
+    let mut x_inv = inverse_of(x.as_ref());
     let mut sweeps = 0;
     if n > 1 {
         for sweep in 1..=max_sweeps {
             for (i, &slot) in slots.iter().enumerate() {
-                update_column(&mut x, &subspaces[i], columns[i], slot);
+                update_column(&mut x, &mut x_inv, &subspaces[i], columns[i], slot);
             }
             sweeps = sweep;
+            // Refresh X⁻¹ (the rank-one updates drift over a sweep).
+            x_inv = inverse_of(x.as_ref());
             let (condition, new_log_det) = condition_and_log_det(x.as_ref())?;
             if condition < best_condition {
                 best_condition = condition;
@@ -203,14 +206,77 @@ fn admissible_subspace(
     q.subcols(k, n - k).to_owned()
 }
 
+/// `X⁻¹` by LU with partial pivoting (`None` when it is not finite: X is singular).
+fn inverse_of(x: MatRef<'_, Complex64>) -> Option<Mat<Complex64>> {
+    use faer::linalg::solvers::DenseSolveCore;
+    let inv = x.partial_piv_lu().inverse();
+    let finite = (0..inv.ncols()).all(|j| {
+        (0..inv.nrows()).all(|i| inv[(i, j)].re.is_finite() && inv[(i, j)].im.is_finite())
+    });
+    finite.then_some(inv)
+}
+
+/// The unit normal of the span of every column of X but `c`: row c of X⁻¹ is orthogonal to
+/// all of them (`(X⁻¹ X)_{cj} = 0` for j ≠ c), so its conjugate is the normal. Falls back to
+/// a QR of the other columns when X⁻¹ is not available.
+fn normal_of_others(
+    x: &Mat<Complex64>,
+    x_inv: Option<&Mat<Complex64>>,
+    c: usize,
+) -> Col<Complex64> {
+    let n = x.nrows();
+    if let Some(inv) = x_inv {
+        let y = Col::<Complex64>::from_fn(n, |i| inv[(c, i)].conj());
+        let norm = y.norm_l2();
+        if norm.is_finite() && norm > 0.0 {
+            return Col::from_fn(n, |i| y[i] / norm);
+        }
+    }
+    let others = Mat::<Complex64>::from_fn(n, n - 1, |i, j| x[(i, if j < c { j } else { j + 1 })]);
+    let q = others.qr().compute_Q();
+    q.col(n - 1).to_owned()
+}
+
+/// Sherman–Morrison: X⁻¹ after column `c` of X changed by `u` (X' = X + u e_cᵀ). Drops the
+/// inverse (recomputed from X' on the next use) when the update is ill-conditioned.
+fn replace_column_in_inverse(
+    x_inv: &mut Option<Mat<Complex64>>,
+    x: &Mat<Complex64>,
+    c: usize,
+    u: &Col<Complex64>,
+) {
+    let Some(inv) = x_inv.as_mut() else {
+        *x_inv = inverse_of(x.as_ref());
+        return;
+    };
+    let n = inv.nrows();
+    let z = &*inv * u; // X⁻¹ u
+    let denominator = Complex64::new(1.0, 0.0) + z[c];
+    if denominator.norm() < 1e-8 {
+        *x_inv = inverse_of(x.as_ref());
+        return;
+    }
+    let row: Vec<Complex64> = (0..n).map(|j| inv[(c, j)]).collect();
+    for j in 0..n {
+        let r = row[j] / denominator;
+        for i in 0..n {
+            inv[(i, j)] -= z[i] * r;
+        }
+    }
+}
+
 /// One KNV step on the column `c` (and its conjugate partner for a pair).
-fn update_column(x: &mut Mat<Complex64>, s: &Mat<Complex64>, c: usize, slot: Slot) {
+fn update_column(
+    x: &mut Mat<Complex64>,
+    x_inv: &mut Option<Mat<Complex64>>,
+    s: &Mat<Complex64>,
+    c: usize,
+    slot: Slot,
+) {
     let n = x.nrows();
     let width = slot.size();
     // The others: every column but c (the partner of a pair stays, so x moves away from it).
-    let others = Mat::<Complex64>::from_fn(n, n - 1, |i, j| x[(i, if j < c { j } else { j + 1 })]);
-    let q = others.qr().compute_Q();
-    let y = q.col(n - 1);
+    let y = normal_of_others(x, x_inv.as_ref(), c);
     let w = s.adjoint() * y;
     let candidate: Col<Complex64> = match slot {
         Slot::Pair(_) => s * &w,
@@ -247,11 +313,17 @@ fn update_column(x: &mut Mat<Complex64>, s: &Mat<Complex64>, c: usize, slot: Slo
     if norm.is_nan() || norm <= 1e-12 {
         return;
     }
+    let new = Col::<Complex64>::from_fn(n, |i| candidate[i] / norm);
+    let change = Col::<Complex64>::from_fn(n, |i| new[i] - x[(i, c)]);
     for i in 0..n {
-        let v = candidate[i] / norm;
-        x[(i, c)] = v;
-        if width == 2 {
-            x[(i, c + 1)] = v.conj();
+        x[(i, c)] = new[i];
+    }
+    replace_column_in_inverse(x_inv, x, c, &change);
+    if width == 2 {
+        let change = Col::<Complex64>::from_fn(n, |i| new[i].conj() - x[(i, c + 1)]);
+        for i in 0..n {
+            x[(i, c + 1)] = new[i].conj();
         }
+        replace_column_in_inverse(x_inv, x, c + 1, &change);
     }
 }
