@@ -409,6 +409,10 @@ impl HysteresisEnvelope {
             let mut hi = z_eval;
             for _ in 0..BISECTION_STEPS {
                 let mid = 0.5 * (lo + hi);
+                // Converged to adjacent floats: further steps would change nothing.
+                if mid <= lo || mid >= hi {
+                    break;
+                }
                 if g(mid) <= target {
                     lo = mid;
                 } else {
@@ -494,6 +498,10 @@ fn bisect(lo: f64, hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
     let (mut lo, mut hi) = (lo, hi);
     for _ in 0..BISECTION_STEPS {
         let mid = 0.5 * (lo + hi);
+        // Converged to adjacent floats: further steps would change nothing.
+        if mid <= lo || mid >= hi {
+            break;
+        }
         if ok(mid) {
             hi = mid;
         } else {
