@@ -367,13 +367,77 @@ pub fn sweeps(ctx: &mut Context) -> Result<(), String> {
         &p2,
         "Band, chattering and tracking error against the controller period.",
     );
-    ctx.report.para(
-        "With the pure sign law the band grows in proportion to T_c (about k T_c, the distance \
-         S travels in one held sample) and the chattering amplitude stays at the full switching \
-         amplitude. A boundary layer wider than that band (φ ≳ k T_c) makes the loop linear near \
-         the surface: the chattering vanishes, at the price of |S| settling at a small nonzero \
-         value set by φ.",
+    // The gain: raise the reaching margin η, which raises k = (max ρ + η)/(1 − β).
+    let etas: &[f64] = if ctx.quick {
+        &[1.0, 30.0]
+    } else {
+        &[1.0, 3.0, 10.0, 30.0, 100.0]
+    };
+    let mut gain_rows = Vec::new();
+    // Smallest and largest max|S| / (k T_c) over the sweep.
+    let mut first_ratio = None;
+    let mut last_ratio = None;
+    for &eta in etas {
+        let config = PaperAConfig {
+            eta,
+            ..base.clone()
+        };
+        let mut sim = paper_a_loop(&config).map_err(e)?;
+        let trace = sim
+            .run(&RunConfig {
+                horizon,
+                decimation: 1,
+            })
+            .map_err(e)?;
+        let k = trace.column("k").map_err(e)?;
+        let k_max = k.iter().copied().fold(0.0, f64::max);
+        let (band, hf, rms) = chatter(&config, horizon)?;
+        ctx.summary.number(
+            format!("paper_a.sweep.eta.{eta:e}.k_max"),
+            k_max,
+            Check::Close {
+                rel: 0.05,
+                abs: 1e-3,
+            },
+        );
+        ctx.summary.number(
+            format!("paper_a.sweep.eta.{eta:e}.control_hf_rms"),
+            hf,
+            Check::Record,
+        );
+        let ratio = band / (k_max * base.controller_period);
+        first_ratio = Some(first_ratio.map_or(ratio, |r: f64| r.min(ratio)));
+        last_ratio = Some(last_ratio.map_or(ratio, |r: f64| r.max(ratio)));
+        gain_rows.push(vec![
+            num(eta, 3),
+            num(k_max, 4),
+            num(band, 3),
+            num(ratio, 3),
+            num(hf, 3),
+            num(rms, 4),
+        ]);
+    }
+    ctx.report.table(
+        &[
+            "reaching margin η",
+            "largest gain k",
+            "max |S|",
+            "max |S| / (k T_c)",
+            "HF RMS of u",
+            "RMS speed error",
+        ],
+        &gain_rows,
     );
+    ctx.report.para(&format!(
+        "With the pure sign law the band grows in proportion to T_c and to the gain: max |S| \
+         stays at {}–{} k T_c over the gain sweep above (the distance S travels in one held \
+         sample), and the chattering amplitude grows with k. A boundary layer wider than that \
+         band (φ ≳ k T_c) makes the loop linear near the surface: the chattering vanishes, at \
+         the price of |S| settling at a small nonzero value set by φ. The tracking error hardly \
+         moves with any of the three: it is set by the unmatched part of the model (A.1).",
+        first_ratio.map_or("—".into(), |r| num(r, 3)),
+        last_ratio.map_or("—".into(), |r| num(r, 3)),
+    ));
     Ok(())
 }
 
