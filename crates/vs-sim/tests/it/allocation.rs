@@ -102,3 +102,26 @@ fn paper_a_loop_steps_without_allocating() {
     assert_eq!(after - before, 0, "allocations of run_without_trace");
     assert_eq!(end, state);
 }
+
+#[test]
+fn paper_b_loops_step_without_allocating() {
+    use vs_sim::scenarios::paper_b::{PaperBConfig, Variation, mimo_loop, siso_loop};
+    // The SISO loop with actuator and sensor hysteresis (observer, envelope bisections,
+    // hysteresis-aware command) and the 2×2 MIMO loop: 2,000 steps of 1 ms each.
+    let mut siso = siso_loop(&PaperBConfig::demonstration(Variation::Perturbed)).unwrap();
+    let mut state = siso.start().unwrap();
+    let before = ALLOCATIONS.with(Cell::get);
+    for _ in 0..2_000 {
+        siso.step(&mut state).unwrap();
+    }
+    let after = ALLOCATIONS.with(Cell::get);
+    assert_eq!(after - before, 0, "allocations in 2,000 SISO steps");
+    let mut mimo = mimo_loop(&PaperBConfig::demonstration(Variation::IntersectionsOnly)).unwrap();
+    let mut state = mimo.start().unwrap();
+    let before = ALLOCATIONS.with(Cell::get);
+    for _ in 0..2_000 {
+        mimo.step(&mut state).unwrap();
+    }
+    let after = ALLOCATIONS.with(Cell::get);
+    assert_eq!(after - before, 0, "allocations in 2,000 MIMO steps");
+}
