@@ -162,8 +162,8 @@ pub fn data_tables(ctx: &mut Context) -> Result<(), String> {
         .table(&["residual", "entry (row, col), 1-based", "value"], &rows);
     ctx.report.para(
         "The sliding mode therefore cannot make the error vanish: the simulations below show \
-         the remaining tracking error, and that it is exactly what the ideal sliding motion \
-         predicts.",
+         the remaining tracking error, and that it is what the ideal sliding motion \
+         predicts (to about 1 %, section A.4 and the vs-sim tests).",
     );
 
     // Jacobian against the printed A_p.
