@@ -252,3 +252,36 @@ fn paper_a_first_order_values() {
         Err(PlantError::AmplitudeOutOfRange { .. })
     ));
 }
+
+/// Property: over random half-widths, slopes and amplitudes the closed form stays within the
+/// trapezoid bound of the Fourier integral of the simulated play operator (seeded).
+#[test]
+fn backlash_closed_form_matches_fourier_on_random_cases() {
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    let mut runner = TestRunner::new_with_rng(
+        Config {
+            cases: 48,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[11; 32]),
+    );
+    let cases = (0.01f64..10.0, 0.1f64..10.0, 0.0f64..3.0);
+    runner
+        .run(&cases, |(d, m, log_ratio)| {
+            // M/D from 1.001 to 1000, log-uniform.
+            let ratio = 1.001 * 10f64.powf(log_ratio);
+            let amplitude = ratio * d;
+            let exact = backlash_describing_function(d, m, amplitude).unwrap();
+            let mut play = Backlash::new(d, m, 0.0, 0.0).unwrap();
+            let numerical = describing_function(&mut play, amplitude, config()).unwrap();
+            let bound = trapezoid_bound(m * amplitude, m, amplitude, 2.0);
+            prop_assert!(
+                (exact - numerical).norm() <= bound,
+                "D = {d}, m = {m}, M/D = {ratio}: |ΔN| = {:e} > {bound:e}",
+                (exact - numerical).norm()
+            );
+            Ok(())
+        })
+        .unwrap();
+}

@@ -132,3 +132,56 @@ fn parameter_change_switches_discretisation_at_its_time() {
         })
     ));
 }
+
+/// Property: the exact ZOH step of random stable systems (n = 4, two inputs, random step
+/// sizes) agrees with RK4 at a step 1000 times finer (seeded).
+#[test]
+fn exact_zoh_matches_fine_rk4_on_random_stable_systems() {
+    use proptest::prelude::*;
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    use vs_design::dense::eigenvalues;
+    use vs_plant::block::LinearSystem;
+    let mut runner = TestRunner::new_with_rng(
+        Config {
+            cases: 32,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[5; 32]),
+    );
+    let cases = (
+        proptest::collection::vec(-2.0f64..2.0, 16),
+        proptest::collection::vec(-1.0f64..1.0, 8),
+        1e-3f64..0.2,
+    );
+    runner
+        .run(&cases, |(a_entries, b_entries, h)| {
+            let mut a = SMatrix::<f64, 4, 4>::from_row_slice(&a_entries);
+            // Shift the spectrum into the left half-plane (abscissa at most −0.5).
+            let abscissa = eigenvalues(from_static(&a).as_ref())
+                .unwrap()
+                .iter()
+                .map(|l| l.re)
+                .fold(f64::NEG_INFINITY, f64::max);
+            a -= SMatrix::<f64, 4, 4>::identity() * (abscissa + 0.5).max(0.0);
+            let b = SMatrix::<f64, 4, 2>::from_row_slice(&b_entries);
+            let sys = vs_design::StateSpace::from_pair(from_static(&a), from_static(&b)).unwrap();
+            let block = LinearSystem::<4, 2, 4>::from_state_space(&sys).unwrap();
+            let zoh = ExactZoh::<4, 2, 4>::new("plant", &block, h).unwrap();
+            let sub = h / 1000.0;
+            let fine = ExplicitBlock::new("plant", block, Integrator::Rk4, sub).unwrap();
+            let u = SVector::<f64, 2>::new(0.4, -0.9);
+            let d = SVector::<f64, 4>::zeros();
+            let mut x_zoh = SVector::<f64, 4>::new(1.0, -0.5, 0.25, 2.0);
+            let mut x_rk = x_zoh;
+            zoh.advance(0.0, &mut x_zoh, &u, &d);
+            for k in 0..1000 {
+                Propagator::<4, 2, 4>::advance(&fine, k as f64 * sub, &mut x_rk, &u, &d);
+            }
+            // RK4's local error is O((‖A‖ sub)⁵) per sub-step, ‖A‖ ≲ 10 here: far below 1e-10
+            // relative; rounding over 1000 sub-steps is about 1e-13.
+            let err = (x_zoh - x_rk).norm() / x_rk.norm().max(1.0);
+            prop_assert!(err < 1e-10, "h = {h}: relative difference {err:e}");
+            Ok(())
+        })
+        .unwrap();
+}
