@@ -9,7 +9,7 @@ use num_complex::Complex64;
 
 use super::{Placement, PlacementMethod, PlacementOptions, check_spectrum, place_poles};
 use crate::DesignError;
-use crate::dense::check_shape;
+use crate::dense::{check_finite, check_shape};
 
 /// An observer gain L (n×p) with `eig(A − L C)` = requested ∪ unobservable modes.
 #[derive(Debug, Clone, PartialEq)]
@@ -68,7 +68,8 @@ impl ObserverPlacement {
 ///
 /// # Errors
 /// As [`place_poles`]; a C whose column count differs from A's order is
-/// [`DesignError::DimensionMismatch`] naming `C`.
+/// [`DesignError::DimensionMismatch`] naming `C`, a non-finite entry of C is
+/// [`DesignError::NonFinite`] naming `C` with its own row and column.
 ///
 /// ```
 /// use vs_design::{Complex64, dense::from_rows};
@@ -90,6 +91,9 @@ pub fn place_observer(
     if a.nrows() == a.ncols() {
         check_shape("C", c, c.nrows(), a.nrows())?;
     }
+    // Checked here so that a bad entry is reported in C's own name and indices, not as an
+    // entry of the dual problem's Bᵀ.
+    check_finite("C", c)?;
     let dual = place_poles(a.transpose(), c.transpose(), poles, options)?;
     let gain = dual.gain().transpose().to_owned();
     let closed = a - &gain * c;

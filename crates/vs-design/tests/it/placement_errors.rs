@@ -322,3 +322,23 @@ fn observer_is_the_dual_placement() {
     assert!(obs.unobservable_modes().is_empty());
     assert!(obs.accuracy() < 1e-10 && obs.dual().gain().nrows() == 2);
 }
+
+#[test]
+fn observer_names_a_non_finite_entry_of_c_in_its_own_indices() {
+    let a = from_rows("A", &[&[0.0, 1.0], &[0.0, 0.0]]).unwrap();
+    let mut c = vs_design::Mat::<f64>::zeros(1, 2);
+    c[(0, 1)] = f64::NAN;
+    let poles = [
+        vs_design::Complex64::new(-3.0, 0.0),
+        vs_design::Complex64::new(-4.0, 0.0),
+    ];
+    assert!(matches!(
+        place_observer(a.as_ref(), c.as_ref(), &poles, &PlacementOptions::default()),
+        Err(DesignError::NonFinite {
+            what: "C",
+            row: 0,
+            col: 1,
+            ..
+        })
+    ));
+}
