@@ -90,6 +90,9 @@ pub struct LoopState<const NP: usize, const NM: usize, const M: usize> {
     step_index: usize,
     step: f64,
     sample_ratio: usize,
+    /// Steps left before the next controller sample (0: this instant is one); a countdown
+    /// instead of `k % ratio`, whose integer division costs more than the rest of the check.
+    until_sample: usize,
     plant_state: SVector<f64, NP>,
     model_state: SVector<f64, NM>,
     controller_output: SVector<f64, M>,
@@ -241,6 +244,7 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
             step_index: 0,
             step,
             sample_ratio,
+            until_sample: 0,
             plant_state: self.plant_initial,
             model_state: self.model_initial,
             controller_output: SVector::zeros(),
@@ -335,14 +339,14 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
         Sensor: ElementBank<P>,
         Ctrl: Controller<Measurement = LoopMeasurement<NM, P, R>, Output = SVector<f64, M>>,
     {
-        let k = state.step_index;
         let t = state.time();
         let reference = SVector::<f64, R>::from_fn(|i, _| self.reference[i].value(t));
         let y = self
             .plant
             .output(t, &state.plant_state, &state.actuator_output);
         let measured_output = self.sensor.step(&y);
-        if k % state.sample_ratio == 0 {
+        if state.until_sample == 0 {
+            state.until_sample = state.sample_ratio;
             let measurement = LoopMeasurement {
                 time: t,
                 reference,
@@ -355,6 +359,7 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
                 self.controller.diagnostics(out);
             }
         }
+        state.until_sample -= 1;
         state.actuator_output = self.actuator.step(&state.controller_output);
         check_finite(t, "actuator", state.actuator_output.as_slice())?;
         Ok(Sampled {
