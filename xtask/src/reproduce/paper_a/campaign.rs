@@ -103,10 +103,12 @@ pub fn section(ctx: &mut Context) -> Result<(), String> {
         campaign.failure_count() as f64,
         Check::EXACTISH,
     );
-    ctx.summary.number(
-        "paper_a.campaign.wall_time_s",
+    // The campaign's wall time is printed, not recorded: the summary and the report hold
+    // only what a rerun reproduces, so regenerating them leaves the tree unchanged.
+    eprintln!(
+        "           {runs} runs in {:.2} s on {} threads",
         campaign.wall_time().as_secs_f64(),
-        Check::Record,
+        campaign.threads()
     );
     let mut rows = Vec::new();
     let mut figures = Vec::new();
