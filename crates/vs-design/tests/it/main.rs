@@ -3,6 +3,7 @@
 //! on random systems and on every refusal.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod errors_inventory;
 mod paper_a;
 mod placement_errors;
 mod placement_random;

@@ -1,0 +1,633 @@
+//! The refusals listed in `docs/errors.md` that no other test reaches: each public fallible
+//! function of vs-design is called with one bad input at a time and the `Err` variant and its
+//! key fields are compared with the table.
+
+use faer::Mat;
+use nalgebra::DMatrix;
+use vs_design::controllability::{
+    RankOptions, controllability, controllability_matrix, kalman_decomposition, observability,
+    observability_decomposition,
+};
+use vs_design::dense::{check_finite, eigenvalues, from_nalgebra, from_rows, inverse, to_static};
+use vs_design::expm::zoh_discretise;
+use vs_design::model_following::erzberger;
+use vs_design::placement::{PlacementOptions, place_observer, place_poles};
+use vs_design::regular_form::{RegularForm, RegularFormOptions};
+use vs_design::sliding::sliding_mode_analysis;
+use vs_design::switching_surface::{SwitchingSurfaceOptions, design_switching_surface};
+use vs_design::zeros::zero_dynamics_zeros;
+use vs_design::{Complex64, DesignError, StateSpace};
+
+fn mat(rows: &[&[f64]]) -> Mat<f64> {
+    from_rows("test", rows).unwrap()
+}
+
+fn with_nan(rows: usize, cols: usize, at: (usize, usize)) -> Mat<f64> {
+    let mut m = Mat::<f64>::identity(rows, cols);
+    m[at] = f64::NAN;
+    m
+}
+
+fn real(p: &[f64]) -> Vec<Complex64> {
+    p.iter().map(|&x| Complex64::new(x, 0.0)).collect()
+}
+
+fn double_integrator() -> (Mat<f64>, Mat<f64>) {
+    (mat(&[&[0.0, 1.0], &[0.0, 0.0]]), mat(&[&[0.0], &[1.0]]))
+}
+
+#[test]
+fn dense_helpers() {
+    assert!(matches!(
+        check_finite("X", with_nan(2, 3, (1, 2)).as_ref()),
+        Err(DesignError::NonFinite {
+            what: "X",
+            row: 1,
+            col: 2,
+            ..
+        })
+    ));
+    assert!(matches!(
+        inverse("M", Mat::<f64>::zeros(2, 3).as_ref(), 1e-12),
+        Err(DesignError::NotSquare {
+            what: "M",
+            rows: 2,
+            cols: 3
+        })
+    ));
+    assert!(matches!(
+        eigenvalues(Mat::<f64>::zeros(1, 2).as_ref()),
+        Err(DesignError::NotSquare { what: "matrix", .. })
+    ));
+    assert!(matches!(
+        eigenvalues(with_nan(2, 2, (0, 1)).as_ref()),
+        Err(DesignError::NonFinite {
+            what: "matrix",
+            row: 0,
+            col: 1,
+            ..
+        })
+    ));
+    let mut d = DMatrix::<f64>::zeros(2, 2);
+    d[(1, 0)] = f64::INFINITY;
+    assert!(matches!(
+        from_nalgebra("A", &d),
+        Err(DesignError::NonFinite {
+            what: "A",
+            row: 1,
+            col: 0,
+            ..
+        })
+    ));
+    assert!(matches!(
+        to_static::<2, 2>("K", Mat::<f64>::zeros(1, 2).as_ref()),
+        Err(DesignError::DimensionMismatch {
+            what: "K",
+            expected_rows: 2,
+            expected_cols: 2,
+            rows: 1,
+            cols: 2
+        })
+    ));
+}
+
+#[test]
+fn state_space_constructors() {
+    let (a, b) = double_integrator();
+    let c = mat(&[&[1.0, 0.0]]);
+    let d = mat(&[&[0.0]]);
+    let new = |a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, d: &Mat<f64>| {
+        StateSpace::new(a.clone(), b.clone(), c.clone(), d.clone())
+    };
+    assert!(matches!(
+        new(&Mat::zeros(2, 1), &b, &c, &d),
+        Err(DesignError::NotSquare { what: "A", .. })
+    ));
+    assert!(matches!(
+        new(&Mat::zeros(0, 0), &Mat::zeros(0, 1), &Mat::zeros(1, 0), &d),
+        Err(DesignError::Empty { what: "A" })
+    ));
+    assert!(matches!(
+        new(&a, &Mat::zeros(3, 1), &c, &d),
+        Err(DesignError::DimensionMismatch { what: "B", .. })
+    ));
+    assert!(matches!(
+        new(&a, &b, &Mat::zeros(1, 3), &d),
+        Err(DesignError::DimensionMismatch {
+            what: "C",
+            expected_cols: 2,
+            cols: 3,
+            ..
+        })
+    ));
+    assert!(matches!(
+        new(&a, &b, &c, &Mat::zeros(2, 1)),
+        Err(DesignError::DimensionMismatch {
+            what: "D",
+            expected_rows: 1,
+            expected_cols: 1,
+            ..
+        })
+    ));
+    for (which, result) in [
+        ("A", new(&with_nan(2, 2, (1, 1)), &b, &c, &d)),
+        ("B", new(&a, &with_nan(2, 1, (1, 0)), &c, &d)),
+        ("C", new(&a, &b, &with_nan(1, 2, (0, 1)), &d)),
+        ("D", new(&a, &b, &c, &with_nan(1, 1, (0, 0)))),
+    ] {
+        assert!(matches!(result, Err(DesignError::NonFinite { what, .. }) if what == which));
+    }
+    assert!(matches!(
+        StateSpace::strictly_proper(a.clone(), b.clone(), Mat::zeros(1, 3)),
+        Err(DesignError::DimensionMismatch { what: "C", .. })
+    ));
+    let mut na = DMatrix::<f64>::zeros(2, 2);
+    na[(0, 1)] = f64::NAN;
+    let (_, nb, nc, nd) = StateSpace::from_pair(a.clone(), b.clone())
+        .unwrap()
+        .to_nalgebra();
+    assert!(matches!(
+        StateSpace::from_nalgebra(&na, &nb, &nc, &nd),
+        Err(DesignError::NonFinite {
+            what: "A",
+            row: 0,
+            col: 1,
+            ..
+        })
+    ));
+    let sys = StateSpace::from_pair(a, b).unwrap();
+    assert!(matches!(
+        sys.with_output(Mat::zeros(1, 3), Mat::zeros(1, 1)),
+        Err(DesignError::DimensionMismatch { what: "C", .. })
+    ));
+    assert!(matches!(
+        sys.with_output(Mat::zeros(1, 2), Mat::zeros(1, 2)),
+        Err(DesignError::DimensionMismatch { what: "D", .. })
+    ));
+}
+
+#[test]
+fn controllability_functions() {
+    let (a, b) = double_integrator();
+    let opts = RankOptions::default();
+    let bad_tolerance = RankOptions {
+        relative_tolerance: Some(f64::NAN),
+    };
+    assert!(matches!(
+        kalman_decomposition(a.as_ref(), b.as_ref(), &bad_tolerance),
+        Err(DesignError::InvalidOption {
+            name: "relative_tolerance",
+            ..
+        })
+    ));
+    assert!(matches!(
+        observability_decomposition(a.as_ref(), b.transpose(), &bad_tolerance),
+        Err(DesignError::InvalidOption {
+            name: "relative_tolerance",
+            ..
+        })
+    ));
+    let not_square = Mat::<f64>::zeros(2, 1);
+    let empty = Mat::<f64>::zeros(0, 0);
+    let b_rows3 = Mat::<f64>::zeros(3, 1);
+    let nan_a = with_nan(2, 2, (0, 1));
+    let nan_b = with_nan(2, 1, (1, 0));
+    for (a, b, expect) in [
+        (&not_square, &b, "NotSquare A"),
+        (&empty, &Mat::zeros(0, 1), "Empty A"),
+        (&a, &b_rows3, "DimensionMismatch B"),
+        (&nan_a, &b, "NonFinite A"),
+        (&a, &nan_b, "NonFinite B"),
+    ] {
+        let results = [
+            kalman_decomposition(a.as_ref(), b.as_ref(), &opts).map(|_| ()),
+            controllability_matrix(a.as_ref(), b.as_ref()).map(|_| ()),
+            controllability(a.as_ref(), b.as_ref(), &opts).map(|_| ()),
+        ];
+        for r in results {
+            let ok = match expect {
+                "NotSquare A" => matches!(r, Err(DesignError::NotSquare { what: "A", .. })),
+                "Empty A" => matches!(r, Err(DesignError::Empty { what: "A" })),
+                "DimensionMismatch B" => {
+                    matches!(r, Err(DesignError::DimensionMismatch { what: "B", .. }))
+                }
+                "NonFinite A" => matches!(
+                    r,
+                    Err(DesignError::NonFinite {
+                        what: "A",
+                        row: 0,
+                        col: 1,
+                        ..
+                    })
+                ),
+                _ => matches!(
+                    r,
+                    Err(DesignError::NonFinite {
+                        what: "B",
+                        row: 1,
+                        col: 0,
+                        ..
+                    })
+                ),
+            };
+            assert!(ok, "{expect}: {r:?}");
+        }
+    }
+    // The observability functions check A and C in their own names before dualising.
+    let c_wrong = Mat::<f64>::zeros(1, 3);
+    for r in [
+        observability(not_square.as_ref(), c_wrong.as_ref(), &opts).map(|_| ()),
+        observability_decomposition(not_square.as_ref(), c_wrong.as_ref(), &opts).map(|_| ()),
+    ] {
+        assert!(matches!(r, Err(DesignError::NotSquare { what: "A", .. })));
+    }
+    for r in [
+        observability(a.as_ref(), c_wrong.as_ref(), &opts).map(|_| ()),
+        observability_decomposition(a.as_ref(), c_wrong.as_ref(), &opts).map(|_| ()),
+    ] {
+        assert!(matches!(
+            r,
+            Err(DesignError::DimensionMismatch {
+                what: "C",
+                expected_cols: 2,
+                cols: 3,
+                ..
+            })
+        ));
+    }
+    // A non-finite entry of C comes back from the dual problem, as entry (col, row) of "B":
+    // listed under "Found" in docs/errors.md.
+    let nan_c = with_nan(1, 2, (0, 1));
+    for r in [
+        observability(a.as_ref(), nan_c.as_ref(), &opts).map(|_| ()),
+        observability_decomposition(a.as_ref(), nan_c.as_ref(), &opts).map(|_| ()),
+    ] {
+        assert!(matches!(
+            r,
+            Err(DesignError::NonFinite {
+                what: "B",
+                row: 1,
+                col: 0,
+                ..
+            })
+        ));
+    }
+}
+
+#[test]
+fn zoh_discretise_checks_a_and_b() {
+    let (a, b) = double_integrator();
+    assert!(matches!(
+        zoh_discretise(Mat::<f64>::zeros(2, 1).as_ref(), b.as_ref(), 0.1),
+        Err(DesignError::NotSquare { what: "A", .. })
+    ));
+    assert!(matches!(
+        zoh_discretise(with_nan(2, 2, (1, 0)).as_ref(), b.as_ref(), 0.1),
+        Err(DesignError::NonFinite {
+            what: "A",
+            row: 1,
+            col: 0,
+            ..
+        })
+    ));
+    assert!(matches!(
+        zoh_discretise(a.as_ref(), with_nan(2, 1, (0, 0)).as_ref(), 0.1),
+        Err(DesignError::NonFinite { what: "B", .. })
+    ));
+    // e^{800·1} overflows f64, as for matrix_exponential.
+    assert!(matches!(
+        zoh_discretise(mat(&[&[800.0]]).as_ref(), mat(&[&[1.0]]).as_ref(), 1.0),
+        Err(DesignError::NonFinite {
+            what: "matrix exponential",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn erzberger_checks_every_matrix() {
+    let ap = mat(&[&[0.0, 1.0], &[-1.0, -1.0]]);
+    let bp = mat(&[&[0.0], &[1.0]]);
+    let call = |a_p: &Mat<f64>, b_p: &Mat<f64>, a_m: &Mat<f64>, b_m: &Mat<f64>| {
+        erzberger(
+            a_p.as_ref(),
+            b_p.as_ref(),
+            a_m.as_ref(),
+            b_m.as_ref(),
+            1e-12,
+        )
+    };
+    assert!(matches!(
+        call(&Mat::zeros(2, 1), &bp, &ap, &bp),
+        Err(DesignError::NotSquare { what: "A_p", .. })
+    ));
+    assert!(matches!(
+        call(
+            &Mat::zeros(0, 0),
+            &Mat::zeros(0, 1),
+            &Mat::zeros(0, 0),
+            &Mat::zeros(0, 1)
+        ),
+        Err(DesignError::Empty { what: "A_p" })
+    ));
+    assert!(matches!(
+        call(&ap, &Mat::zeros(3, 1), &ap, &bp),
+        Err(DesignError::DimensionMismatch { what: "B_p", .. })
+    ));
+    assert!(matches!(
+        call(&ap, &bp, &ap, &Mat::zeros(3, 1)),
+        Err(DesignError::DimensionMismatch { what: "B_m", .. })
+    ));
+    assert!(matches!(
+        call(&ap, &Mat::zeros(2, 0), &ap, &bp),
+        Err(DesignError::Empty { what: "B_p" })
+    ));
+    for (which, result) in [
+        ("A_p", call(&with_nan(2, 2, (0, 0)), &bp, &ap, &bp)),
+        ("B_p", call(&ap, &with_nan(2, 1, (0, 0)), &ap, &bp)),
+        ("A_m", call(&ap, &bp, &with_nan(2, 2, (0, 0)), &bp)),
+        ("B_m", call(&ap, &bp, &ap, &with_nan(2, 1, (0, 0)))),
+    ] {
+        assert!(matches!(result, Err(DesignError::NonFinite { what, .. }) if what == which));
+    }
+}
+
+#[test]
+fn regular_form_checks_a_b_and_m() {
+    let (a, b) = double_integrator();
+    let opts = RegularFormOptions::default();
+    let eye = Mat::<f64>::identity(2, 2);
+    assert!(matches!(
+        RegularForm::from_qr(Mat::<f64>::zeros(2, 1).as_ref(), b.as_ref()),
+        Err(DesignError::NotSquare { what: "A", .. })
+    ));
+    assert!(matches!(
+        RegularForm::from_qr(
+            Mat::<f64>::zeros(0, 0).as_ref(),
+            Mat::<f64>::zeros(0, 1).as_ref()
+        ),
+        Err(DesignError::Empty { what: "A" })
+    ));
+    assert!(matches!(
+        RegularForm::from_qr(a.as_ref(), Mat::<f64>::zeros(3, 1).as_ref()),
+        Err(DesignError::DimensionMismatch { what: "B", .. })
+    ));
+    assert!(matches!(
+        RegularForm::from_qr(with_nan(2, 2, (0, 0)).as_ref(), b.as_ref()),
+        Err(DesignError::NonFinite { what: "A", .. })
+    ));
+    assert!(matches!(
+        RegularForm::from_qr(a.as_ref(), with_nan(2, 1, (1, 0)).as_ref()),
+        Err(DesignError::NonFinite { what: "B", .. })
+    ));
+    assert!(matches!(
+        RegularForm::with_transform(
+            a.as_ref(),
+            Mat::<f64>::zeros(2, 1).as_ref(),
+            eye.as_ref(),
+            &opts
+        ),
+        Err(DesignError::RankDeficient {
+            what: "B",
+            rank: 0,
+            n_cols: 1
+        })
+    ));
+    assert!(matches!(
+        RegularForm::with_transform(
+            a.as_ref(),
+            b.as_ref(),
+            Mat::<f64>::identity(3, 3).as_ref(),
+            &opts
+        ),
+        Err(DesignError::DimensionMismatch { what: "M", .. })
+    ));
+    assert!(matches!(
+        RegularForm::with_transform(
+            a.as_ref(),
+            b.as_ref(),
+            with_nan(2, 2, (1, 1)).as_ref(),
+            &opts
+        ),
+        Err(DesignError::NonFinite { what: "M", .. })
+    ));
+    assert!(matches!(
+        RegularForm::with_transform(
+            a.as_ref(),
+            b.as_ref(),
+            eye.as_ref(),
+            &RegularFormOptions {
+                zero_tolerance: -1.0
+            }
+        ),
+        Err(DesignError::InvalidOption {
+            name: "zero_tolerance",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn sliding_mode_analysis_checks_a_b_c() {
+    let (a, b) = double_integrator();
+    let c = mat(&[&[2.0, 1.0]]);
+    let call = |a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>| {
+        sliding_mode_analysis(a.as_ref(), b.as_ref(), c.as_ref())
+    };
+    assert!(matches!(
+        call(&Mat::zeros(2, 1), &b, &c),
+        Err(DesignError::NotSquare { what: "A", .. })
+    ));
+    assert!(matches!(
+        call(&Mat::zeros(0, 0), &Mat::zeros(0, 1), &Mat::zeros(1, 0)),
+        Err(DesignError::Empty { what: "A" })
+    ));
+    assert!(matches!(
+        call(&a, &Mat::zeros(2, 0), &Mat::zeros(0, 2)),
+        Err(DesignError::Empty { what: "B" })
+    ));
+    assert!(matches!(
+        call(&a, &Mat::zeros(3, 1), &c),
+        Err(DesignError::DimensionMismatch { what: "B", .. })
+    ));
+    for (which, result) in [
+        ("A", call(&with_nan(2, 2, (0, 0)), &b, &c)),
+        ("B", call(&a, &with_nan(2, 1, (0, 0)), &c)),
+        ("C", call(&a, &b, &with_nan(1, 2, (0, 0)))),
+    ] {
+        assert!(matches!(result, Err(DesignError::NonFinite { what, .. }) if what == which));
+    }
+}
+
+#[test]
+fn switching_surface_checks_c12_and_pole_count() {
+    let (a, b) = double_integrator();
+    let with_c12 = |c12: Mat<f64>| SwitchingSurfaceOptions {
+        c12: Some(c12),
+        ..SwitchingSurfaceOptions::default()
+    };
+    let poles = real(&[-2.0]);
+    let design = |options: &SwitchingSurfaceOptions| {
+        design_switching_surface(a.as_ref(), b.as_ref(), &poles, options)
+    };
+    assert!(matches!(
+        design(&with_c12(Mat::identity(2, 2))),
+        Err(DesignError::DimensionMismatch { what: "C12", .. })
+    ));
+    assert!(matches!(
+        design(&with_c12(with_nan(1, 1, (0, 0)))),
+        Err(DesignError::NonFinite { what: "C12", .. })
+    ));
+    assert!(matches!(
+        design(&with_c12(Mat::zeros(1, 1))),
+        Err(DesignError::Singular { what: "C12", .. })
+    ));
+    // Errors of the regular form and of the placement pass through unchanged.
+    assert!(matches!(
+        design_switching_surface(
+            a.as_ref(),
+            Mat::<f64>::zeros(2, 1).as_ref(),
+            &poles,
+            &SwitchingSurfaceOptions::default()
+        ),
+        Err(DesignError::RankDeficient { what: "B", .. })
+    ));
+    let swap = SwitchingSurfaceOptions {
+        transform: Some(mat(&[&[0.0, 1.0], &[1.0, 0.0]])),
+        ..SwitchingSurfaceOptions::default()
+    };
+    assert!(matches!(
+        design(&swap),
+        Err(DesignError::NotRegularForm { n_zero_rows: 1, .. })
+    ));
+    assert!(matches!(
+        design_switching_surface(
+            a.as_ref(),
+            b.as_ref(),
+            &real(&[-2.0, -3.0]),
+            &SwitchingSurfaceOptions::default()
+        ),
+        Err(DesignError::PoleCountMismatch {
+            requested: 2,
+            assignable: 1,
+            n_states: 1
+        })
+    ));
+    let exact = SwitchingSurfaceOptions {
+        placement: PlacementOptions {
+            tolerance: 1e-300,
+            ..PlacementOptions::default()
+        },
+        ..SwitchingSurfaceOptions::default()
+    };
+    // −2.5 is not exactly representable after the regular-form rotation: rounding alone
+    // misses it by more than 1e-300.
+    let third = mat(&[&[0.3, 1.0, 0.0], &[0.0, 0.1, 1.0], &[-1.0, -2.0, -3.0]]);
+    let b3 = mat(&[&[0.2], &[0.7], &[1.0]]);
+    assert!(matches!(
+        design_switching_surface(third.as_ref(), b3.as_ref(), &real(&[-2.5, -3.5]), &exact),
+        Err(DesignError::PlacementInaccurate { tolerance, .. }) if tolerance == 1e-300
+    ));
+    // n = m: the reduced order is 0 and no pole can be requested.
+    let eye = Mat::<f64>::identity(2, 2);
+    assert!(matches!(
+        design_switching_surface(
+            a.as_ref(),
+            eye.as_ref(),
+            &poles,
+            &SwitchingSurfaceOptions::default()
+        ),
+        Err(DesignError::PoleCountMismatch {
+            requested: 1,
+            assignable: 0,
+            n_states: 0
+        })
+    ));
+}
+
+#[test]
+fn zero_dynamics_zeros_checks_shape_and_cb() {
+    let (a, b) = double_integrator();
+    let two_outputs = StateSpace::from_pair(a.clone(), b.clone()).unwrap();
+    assert!(matches!(
+        zero_dynamics_zeros(&two_outputs),
+        Err(DesignError::DimensionMismatch {
+            what: "C",
+            expected_rows: 1,
+            rows: 2,
+            ..
+        })
+    ));
+    // C = [1 0]: CB = 0, the relative degree is 2.
+    let position = StateSpace::strictly_proper(a, b, mat(&[&[1.0, 0.0]])).unwrap();
+    assert!(matches!(
+        zero_dynamics_zeros(&position),
+        Err(DesignError::Singular { what: "CB", .. })
+    ));
+}
+
+#[test]
+fn placement_checks_a_b_and_rank_options() {
+    let (a, b) = double_integrator();
+    let opts = PlacementOptions::default();
+    let poles = real(&[-1.0, -2.0]);
+    assert!(matches!(
+        place_poles(Mat::<f64>::zeros(2, 1).as_ref(), b.as_ref(), &poles, &opts),
+        Err(DesignError::NotSquare { what: "A", .. })
+    ));
+    assert!(matches!(
+        place_poles(
+            Mat::<f64>::zeros(0, 0).as_ref(),
+            Mat::<f64>::zeros(0, 1).as_ref(),
+            &[],
+            &opts
+        ),
+        Err(DesignError::Empty { what: "A" })
+    ));
+    assert!(matches!(
+        place_poles(with_nan(2, 2, (1, 0)).as_ref(), b.as_ref(), &poles, &opts),
+        Err(DesignError::NonFinite {
+            what: "A",
+            row: 1,
+            col: 0,
+            ..
+        })
+    ));
+    assert!(matches!(
+        place_poles(a.as_ref(), with_nan(2, 1, (0, 0)).as_ref(), &poles, &opts),
+        Err(DesignError::NonFinite { what: "B", .. })
+    ));
+    let bad_rank = PlacementOptions {
+        rank: RankOptions {
+            relative_tolerance: Some(-1.0),
+        },
+        ..PlacementOptions::default()
+    };
+    assert!(matches!(
+        place_poles(a.as_ref(), b.as_ref(), &poles, &bad_rank),
+        Err(DesignError::InvalidOption {
+            name: "relative_tolerance",
+            ..
+        })
+    ));
+    // The observer's refusals of A and C that come back from the dual problem in its names:
+    // listed under "Found" in docs/errors.md.
+    let c = mat(&[&[1.0, 0.0]]);
+    assert!(matches!(
+        place_observer(with_nan(2, 2, (1, 0)).as_ref(), c.as_ref(), &poles, &opts),
+        Err(DesignError::NonFinite {
+            what: "A",
+            row: 0,
+            col: 1,
+            ..
+        })
+    ));
+    assert!(matches!(
+        place_observer(a.as_ref(), Mat::<f64>::zeros(0, 2).as_ref(), &poles, &opts),
+        Err(DesignError::Empty { what: "B" })
+    ));
+    assert!(matches!(
+        place_observer(a.as_ref(), c.as_ref(), &real(&[-1.0, -1.0]), &opts),
+        Err(DesignError::PoleMultiplicity { rank_b: 1, .. })
+    ));
+}
