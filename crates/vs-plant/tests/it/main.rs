@@ -8,6 +8,7 @@
 mod b747;
 mod dc_motor;
 mod describing_function;
+mod errors_inventory;
 mod gear;
 mod hysteresis;
 mod integrate;

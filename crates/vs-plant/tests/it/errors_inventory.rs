@@ -1,0 +1,165 @@
+//! The refusals listed in `docs/errors.md` that no other test reaches: each public fallible
+//! function of vs-plant is called with one bad input at a time and the `Err` variant and its
+//! key fields are compared with the table.
+
+use nalgebra::SMatrix;
+use vs_design::{Complex64, DesignError};
+use vs_plant::PlantError;
+use vs_plant::block::ElementState;
+use vs_plant::describing_function::{backlash_first_order_fit, first_order_fit};
+use vs_plant::models::PaperAForm;
+use vs_plant::nonlinear::{
+    Backlash, DeadZone, Deviation, Hysteresis, HysteresisCoefficients, HysteresisParams,
+    HysteresisState, Parameter, ParameterBox, PlayState, Relay, Saturation,
+};
+
+fn name_of<T: std::fmt::Debug>(r: Result<T, PlantError>) -> &'static str {
+    match r {
+        Err(PlantError::InvalidParameter { name, .. }) => name,
+        other => panic!("expected InvalidParameter, got {other:?}"),
+    }
+}
+
+#[test]
+fn first_order_fits() {
+    // Re N = 0: the amplitude is inside the gap, N = 0.
+    assert_eq!(
+        name_of(first_order_fit(Complex64::new(0.0, 0.0), 1.0)),
+        "arg N"
+    );
+    assert_eq!(
+        name_of(first_order_fit(Complex64::new(-0.5, -0.1), 1.0)),
+        "arg N"
+    );
+    assert_eq!(
+        name_of(first_order_fit(Complex64::new(f64::NAN, -0.1), 1.0)),
+        "arg N"
+    );
+    // The describing function's own checks come first.
+    assert_eq!(name_of(backlash_first_order_fit(-1.0, 1.0, 2.0, 1.0)), "D");
+    assert_eq!(name_of(backlash_first_order_fit(1.0, 0.0, 2.0, 1.0)), "m");
+    assert_eq!(name_of(backlash_first_order_fit(1.0, 1.0, -2.0, 1.0)), "M");
+    assert_eq!(name_of(backlash_first_order_fit(1.0, 1.0, 2.0, 0.0)), "ω");
+}
+
+#[test]
+fn paper_a_form_with_a_non_finite_entry() {
+    let mut a = SMatrix::<f64, 5, 5>::identity();
+    a[(2, 3)] = f64::INFINITY;
+    let form = PaperAForm {
+        a,
+        b: nalgebra::SVector::<f64, 5>::zeros(),
+        d: nalgebra::SVector::<f64, 5>::zeros(),
+        load_torque: nalgebra::SVector::<f64, 5>::zeros(),
+    };
+    assert!(matches!(
+        form.to_state_space(),
+        Err(PlantError::Design(DesignError::NonFinite {
+            what: "A",
+            row: 2,
+            col: 3,
+            ..
+        }))
+    ));
+    assert!(matches!(
+        form.to_linear_system(),
+        Err(PlantError::Design(DesignError::NonFinite { what: "A", .. }))
+    ));
+}
+
+#[test]
+fn memoryless_elements() {
+    assert_eq!(name_of(Saturation::new(-1.0, f64::NAN)), "upper");
+    assert_eq!(name_of(DeadZone::new(-1.0, 1.0, 0.0, 1.0)), "m_l");
+    assert_eq!(name_of(DeadZone::new(f64::NAN, 1.0, 1.0, 1.0)), "c_l");
+    assert_eq!(
+        name_of(Relay::new(f64::NAN, -1.0, 1.0, 0.0, false)),
+        "on_threshold"
+    );
+    assert_eq!(
+        name_of(Relay::new(1.0, -1.0, 1.0, f64::NEG_INFINITY, false)),
+        "off_level"
+    );
+}
+
+#[test]
+fn play_operator_states() {
+    assert_eq!(name_of(Backlash::new(1.0, 1.0, 0.0, f64::NAN)), "u0");
+    let mut play = Backlash::new(1.0, 1.0, 0.0, 0.0).unwrap();
+    assert_eq!(
+        name_of(play.set_state(PlayState {
+            input: f64::NAN,
+            output: 0.0
+        })),
+        "v"
+    );
+    assert_eq!(
+        name_of(play.set_state(PlayState {
+            input: 0.0,
+            output: f64::INFINITY
+        })),
+        "u"
+    );
+}
+
+fn loop_coefficients() -> HysteresisCoefficients {
+    HysteresisCoefficients {
+        m_t: 0.2,
+        m_l: 1.5,
+        m_r: 1.0,
+        m_b: 0.1,
+        m_s: 0.5,
+        m_i: 0.7,
+        c_t: 1.0,
+        c_l: -0.5,
+        c_r: 0.5,
+        c_b: -1.0,
+    }
+}
+
+#[test]
+fn hysteresis_constructors_and_states() {
+    assert_eq!(
+        name_of(HysteresisParams::dead_zone(-1.0, 1.0, 0.0, 1.0)),
+        "m_l"
+    );
+    assert_eq!(
+        name_of(HysteresisParams::dead_zone(-1.0, 1.0, 1.0, -1.0)),
+        "m_r"
+    );
+    let k = loop_coefficients();
+    assert_eq!(
+        name_of(HysteresisParams::new(k.with(Parameter::ML, 0.0))),
+        "m_l"
+    );
+    assert_eq!(
+        name_of(HysteresisParams::new(k.with(Parameter::MI, -1.0))),
+        "m_i"
+    );
+    let params = HysteresisParams::new(k).unwrap();
+    assert_eq!(name_of(Hysteresis::new(params, 0.0, f64::NAN)), "u0");
+    let mut element = Hysteresis::new(params, 0.0, 0.0).unwrap();
+    assert_eq!(
+        name_of(element.set_state(HysteresisState {
+            input: f64::NAN,
+            output: 0.0
+        })),
+        "v0"
+    );
+    // The nominal coefficients are checked first, under their own names.
+    assert_eq!(
+        name_of(ParameterBox::new(
+            k.with(Parameter::MR, 0.0),
+            &[(Parameter::CR, Deviation::Relative(0.1))]
+        )),
+        "m_r"
+    );
+    // Δm_r = m_r makes the lowest slope of the box zero.
+    assert_eq!(
+        name_of(ParameterBox::new(
+            k,
+            &[(Parameter::MR, Deviation::Absolute(1.0))]
+        )),
+        "Δm_r"
+    );
+}
