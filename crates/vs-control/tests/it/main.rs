@@ -1,5 +1,6 @@
 //! Integration tests of vs-control, compiled as one binary.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod errors_inventory;
 mod model_following;
 mod output_zeroing;

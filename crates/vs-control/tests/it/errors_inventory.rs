@@ -1,0 +1,488 @@
+//! The refusals listed in `docs/errors.md` that no other test reaches: each public fallible
+//! function of vs-control is called with one bad input at a time and the `Err` variant and its
+//! key fields are compared with the table.
+
+use faer::Mat;
+use vs_control::ControlError;
+use vs_control::model_following::design::ModelFollowingOptions;
+use vs_control::model_following::{
+    SwitchingFunction, UncertainPlant, design_model_following, design_model_following_from_poles,
+};
+use vs_control::output_zeroing::{
+    ActuatorChannel, OutputCoordinates, OutputZeroingDesign, OutputZeroingOptions,
+    ReducedOrderObserver, SensorChannel, check_assumption_2_1, design_output_zeroing,
+};
+use vs_design::dense::from_rows;
+use vs_design::placement::PlacementOptions;
+use vs_design::switching_surface::SwitchingSurfaceOptions;
+use vs_design::{Complex64, DesignError, StateSpace};
+use vs_plant::PlantError;
+use vs_plant::models::b747::{B747Inputs, B747Lateral, LateralOutput};
+use vs_plant::nonlinear::{Deviation, HysteresisCoefficients, Parameter, ParameterBox};
+
+fn mat(rows: &[&[f64]]) -> Mat<f64> {
+    from_rows("test", rows).unwrap()
+}
+
+fn with_nan(rows: usize, cols: usize) -> Mat<f64> {
+    let mut m = Mat::<f64>::zeros(rows, cols);
+    m[(rows - 1, cols - 1)] = f64::NAN;
+    m
+}
+
+/// A double integrator with one disturbance column: the plant of the model-following tests.
+fn pair() -> (Mat<f64>, Mat<f64>, Mat<f64>) {
+    (
+        mat(&[&[0.0, 1.0], &[0.0, 0.0]]),
+        mat(&[&[0.0], &[1.0]]),
+        mat(&[&[1.0], &[0.0]]),
+    )
+}
+
+fn dimension_of<T: std::fmt::Debug>(r: Result<T, ControlError>) -> &'static str {
+    match r {
+        Err(ControlError::Design(DesignError::DimensionMismatch { what, .. })) => what,
+        other => panic!("expected DimensionMismatch, got {other:?}"),
+    }
+}
+
+fn parameter_of<T: std::fmt::Debug>(r: Result<T, ControlError>) -> &'static str {
+    match r {
+        Err(ControlError::InvalidParameter { name, .. }) => name,
+        other => panic!("expected InvalidParameter, got {other:?}"),
+    }
+}
+
+#[test]
+fn uncertain_plant_constructors() {
+    let (a, b, d) = pair();
+    let z = |r, c| Mat::<f64>::zeros(r, c);
+    let new = |a: &Mat<f64>, d: &Mat<f64>, ab: Mat<f64>, bb: Mat<f64>, f: Vec<f64>| {
+        UncertainPlant::new(a.clone(), b.clone(), d.clone(), ab, bb, f)
+    };
+    assert!(matches!(
+        new(&z(2, 1), &d, z(2, 2), z(2, 1), vec![0.0]),
+        Err(ControlError::Design(DesignError::NotSquare {
+            what: "A",
+            ..
+        }))
+    ));
+    assert_eq!(
+        dimension_of(new(&a, &z(3, 1), z(2, 2), z(2, 1), vec![0.0])),
+        "D"
+    );
+    assert!(matches!(
+        new(&a, &with_nan(2, 1), z(2, 2), z(2, 1), vec![0.0]),
+        Err(ControlError::Design(DesignError::NonFinite {
+            what: "D",
+            ..
+        }))
+    ));
+    assert_eq!(
+        dimension_of(new(&a, &d, z(2, 1), z(2, 1), vec![0.0])),
+        "a_bound"
+    );
+    assert_eq!(
+        dimension_of(new(&a, &d, z(2, 2), z(1, 1), vec![0.0])),
+        "b_bound"
+    );
+    assert!(matches!(
+        new(&a, &d, z(2, 2), with_nan(2, 1), vec![0.0]),
+        Err(ControlError::InvalidBound {
+            what: "b_bound",
+            row: 1,
+            col: 0,
+            ..
+        })
+    ));
+    assert_eq!(
+        dimension_of(new(&a, &d, z(2, 2), z(2, 1), vec![])),
+        "f_bound"
+    );
+    assert!(matches!(
+        new(&a, &d, z(2, 2), z(2, 1), vec![-1.0]),
+        Err(ControlError::InvalidBound {
+            what: "f_bound",
+            row: 0,
+            ..
+        })
+    ));
+    assert_eq!(
+        dimension_of(UncertainPlant::from_intervals(
+            a.as_ref(),
+            z(2, 1).as_ref(),
+            b.as_ref(),
+            b.as_ref(),
+            d.clone(),
+            vec![0.0]
+        )),
+        "A_p"
+    );
+    assert!(matches!(
+        UncertainPlant::from_intervals(
+            a.as_ref(),
+            a.as_ref(),
+            b.as_ref(),
+            with_nan(2, 1).as_ref(),
+            d.clone(),
+            vec![0.0]
+        ),
+        Err(ControlError::Design(DesignError::NonFinite {
+            what: "B_p",
+            ..
+        }))
+    ));
+    assert_eq!(
+        parameter_of(UncertainPlant::with_relative_bounds(
+            a.clone(),
+            b.clone(),
+            d.clone(),
+            0.1,
+            -0.1,
+            vec![0.0]
+        )),
+        "rel_b"
+    );
+    assert!(matches!(
+        SwitchingFunction::BoundaryLayer { width: f64::NAN }.validate(),
+        Err(ControlError::InvalidParameter {
+            name: "boundary layer width",
+            ..
+        })
+    ));
+}
+
+fn plant() -> UncertainPlant {
+    let (a, b, d) = pair();
+    UncertainPlant::with_relative_bounds(a, b, d, 0.1, 0.1, vec![0.5]).unwrap()
+}
+
+#[test]
+fn model_following_design() {
+    let plant = plant();
+    let a_m = mat(&[&[0.0, 1.0], &[-4.0, -4.0]]);
+    let b_m = mat(&[&[0.0], &[4.0]]);
+    let c = mat(&[&[2.0, 1.0]]);
+    let opts = ModelFollowingOptions::default();
+    let design = |a_m: &Mat<f64>, b_m: &Mat<f64>, c: &Mat<f64>, o: &ModelFollowingOptions| {
+        design_model_following(&plant, a_m.as_ref(), b_m.as_ref(), c.as_ref(), o)
+    };
+    assert_eq!(dimension_of(design(&b_m, &b_m, &c, &opts)), "A_m");
+    assert_eq!(
+        dimension_of(design(&a_m, &Mat::zeros(3, 1), &c, &opts)),
+        "B_m"
+    );
+    assert_eq!(
+        dimension_of(design(&a_m, &b_m, &Mat::zeros(1, 3), &opts)),
+        "C"
+    );
+    for (which, result) in [
+        ("A_m", design(&with_nan(2, 2), &b_m, &c, &opts)),
+        ("B_m", design(&a_m, &with_nan(2, 1), &c, &opts)),
+        ("C", design(&a_m, &b_m, &with_nan(1, 2), &opts)),
+    ] {
+        assert!(matches!(
+            result,
+            Err(ControlError::Design(DesignError::NonFinite { what, .. })) if what == which
+        ));
+    }
+    let floor = ModelFollowingOptions {
+        gain_floor: -1.0,
+        ..opts
+    };
+    assert_eq!(parameter_of(design(&a_m, &b_m, &c, &floor)), "gain_floor");
+    // A bad Erzberger tolerance comes back under erzberger's own argument name (see Found).
+    let tolerance = ModelFollowingOptions {
+        erzberger_tolerance: -1.0,
+        ..opts
+    };
+    assert!(matches!(
+        design(&a_m, &b_m, &c, &tolerance),
+        Err(ControlError::Design(DesignError::InvalidOption {
+            name: "relative_tolerance",
+            ..
+        }))
+    ));
+    // The switching-surface design's refusals pass through.
+    assert!(matches!(
+        design_model_following_from_poles(
+            &plant,
+            a_m.as_ref(),
+            b_m.as_ref(),
+            &[Complex64::new(-1.0, 0.0), Complex64::new(-2.0, 0.0)],
+            &SwitchingSurfaceOptions::default(),
+            &opts
+        ),
+        Err(ControlError::Design(DesignError::PoleCountMismatch {
+            requested: 2,
+            assignable: 1,
+            ..
+        }))
+    ));
+    let (_, good) = design_model_following_from_poles(
+        &plant,
+        a_m.as_ref(),
+        b_m.as_ref(),
+        &[Complex64::new(-2.0, 0.0)],
+        &SwitchingSurfaceOptions::default(),
+        &opts,
+    )
+    .unwrap();
+    for h in [0.0, -1e-3, f64::NAN] {
+        assert_eq!(
+            parameter_of(good.controller::<2, 1, 1, 1>(h)),
+            "sample_period"
+        );
+    }
+    assert_eq!(dimension_of(good.controller::<3, 1, 1, 1>(1e-3)), "C");
+    assert_eq!(dimension_of(good.controller::<2, 1, 2, 1>(1e-3)), "C B_m");
+    assert_eq!(dimension_of(good.controller::<2, 1, 1, 2>(1e-3)), "C D");
+}
+
+fn rudder_to_yaw_rate() -> StateSpace {
+    B747Lateral::new()
+        .inputs(B747Inputs::Rudder)
+        .outputs(&[LateralOutput::YawRate])
+        .build()
+        .unwrap()
+}
+
+fn loop_box(relative: f64) -> ParameterBox {
+    let nominal = HysteresisCoefficients {
+        m_t: 0.3,
+        m_l: 1.2,
+        m_r: 1.0,
+        m_b: 0.25,
+        m_s: 1.0,
+        m_i: 1.0,
+        c_t: 0.02,
+        c_l: -0.02,
+        c_r: 0.02,
+        c_b: -0.02,
+    };
+    ParameterBox::new(
+        nominal,
+        &Parameter::ALL.map(|p| (p, Deviation::Relative(relative))),
+    )
+    .unwrap()
+}
+
+#[test]
+fn plant_check_and_coordinates() {
+    let sys = rudder_to_yaw_rate();
+    let two_outputs = B747Lateral::new()
+        .inputs(B747Inputs::Rudder)
+        .outputs(&[LateralOutput::YawRate, LateralOutput::RollRate])
+        .build()
+        .unwrap();
+    assert!(dimension_of(check_assumption_2_1(&two_outputs)).starts_with("C "));
+    assert!(dimension_of(OutputCoordinates::new(&two_outputs)).starts_with("C "));
+    // A feedthrough D ≠ 0 is reported as a dimension mismatch of D (see Found).
+    let with_d = sys
+        .with_output(sys.c().to_owned(), Mat::from_fn(1, 1, |_, _| 1.0))
+        .unwrap();
+    assert!(dimension_of(check_assumption_2_1(&with_d)).starts_with("D "));
+    assert_eq!(
+        dimension_of(OutputCoordinates::with_complement(
+            &sys,
+            Mat::<f64>::zeros(2, 4).as_ref()
+        )),
+        "N"
+    );
+    assert!(matches!(
+        OutputCoordinates::with_complement(&sys, with_nan(3, 4).as_ref()),
+        Err(ControlError::Design(DesignError::NonFinite {
+            what: "N",
+            ..
+        }))
+    ));
+}
+
+#[test]
+fn observer_and_channels() {
+    let coords = OutputCoordinates::new(&rudder_to_yaw_rate()).unwrap();
+    assert!(matches!(
+        ReducedOrderObserver::by_placement(
+            &coords,
+            &[Complex64::new(-1.0, 0.0)],
+            &PlacementOptions::default()
+        ),
+        Err(ControlError::Design(DesignError::PoleCountMismatch {
+            requested: 1,
+            ..
+        }))
+    ));
+    assert_eq!(
+        dimension_of(ReducedOrderObserver::with_gain(
+            &coords,
+            Mat::<f64>::zeros(3, 2).as_ref()
+        )),
+        "L"
+    );
+    assert!(matches!(
+        ReducedOrderObserver::with_gain(&coords, with_nan(3, 1).as_ref()),
+        Err(ControlError::Design(DesignError::NonFinite {
+            what: "L",
+            ..
+        }))
+    ));
+    let flat = ParameterBox::new(
+        loop_box(0.0).nominal().coefficients().unwrap(),
+        &[(Parameter::MB, Deviation::Relative(1.0))],
+    )
+    .unwrap();
+    assert!(matches!(
+        SensorChannel::new(flat, 4),
+        Err(ControlError::UnsupportedHysteresis {
+            role: "sensor",
+            channel: 4,
+            ..
+        })
+    ));
+    assert!(matches!(
+        ActuatorChannel::new(loop_box(0.1), 0, 0.0, 5.0),
+        Err(ControlError::Plant(
+            PlantError::InitialOutputOutsideLoop { .. }
+        ))
+    ));
+    assert!(matches!(
+        ActuatorChannel::new(loop_box(0.1), 0, f64::NAN, 0.0),
+        Err(ControlError::Plant(PlantError::InvalidParameter {
+            name: "v0",
+            ..
+        }))
+    ));
+}
+
+fn designs() -> (OutputZeroingDesign, OutputZeroingDesign) {
+    let coords = OutputCoordinates::new(&rudder_to_yaw_rate()).unwrap();
+    let obs = ReducedOrderObserver::by_placement(
+        &coords,
+        &[-1.0, -1.5, -2.0].map(|p| Complex64::new(p, 0.0)),
+        &PlacementOptions::default(),
+    )
+    .unwrap();
+    let options = OutputZeroingOptions::default();
+    let sensors = [loop_box(0.1)];
+    let sensor_only =
+        design_output_zeroing(coords.clone(), obs.clone(), &sensors, None, &options).unwrap();
+    let with_actuator =
+        design_output_zeroing(coords, obs, &sensors, Some(&[loop_box(0.1)]), &options).unwrap();
+    (sensor_only, with_actuator)
+}
+
+#[test]
+fn output_zeroing_design_options_and_counts() {
+    let coords = OutputCoordinates::new(&rudder_to_yaw_rate()).unwrap();
+    let obs = ReducedOrderObserver::by_placement(
+        &coords,
+        &[-1.0, -1.5, -2.0].map(|p| Complex64::new(p, 0.0)),
+        &PlacementOptions::default(),
+    )
+    .unwrap();
+    let o = OutputZeroingOptions::default();
+    let sensors = [loop_box(0.1)];
+    let bad = [
+        ("eta", OutputZeroingOptions { eta: 0.0, ..o }),
+        (
+            "output_range",
+            OutputZeroingOptions {
+                output_range: f64::INFINITY,
+                ..o
+            },
+        ),
+        (
+            "command_range",
+            OutputZeroingOptions {
+                command_range: -1.0,
+                ..o
+            },
+        ),
+        (
+            "initial_state_bound",
+            OutputZeroingOptions {
+                initial_state_bound: -1.0,
+                ..o
+            },
+        ),
+        (
+            "influence_margin",
+            OutputZeroingOptions {
+                influence_margin: f64::NAN,
+                ..o
+            },
+        ),
+        (
+            "range_samples",
+            OutputZeroingOptions {
+                range_samples: 1,
+                ..o
+            },
+        ),
+    ];
+    for (name, options) in bad {
+        let r = design_output_zeroing(coords.clone(), obs.clone(), &sensors, None, &options);
+        assert_eq!(parameter_of(r), name);
+    }
+    assert!(matches!(
+        design_output_zeroing(
+            coords.clone(),
+            obs.clone(),
+            &sensors,
+            Some(&[loop_box(0.1), loop_box(0.1)]),
+            &o
+        ),
+        Err(ControlError::ChannelCountMismatch {
+            what: "actuator boxes",
+            expected: 1,
+            found: 2
+        })
+    ));
+}
+
+#[test]
+fn output_zeroing_controllers() {
+    let (sensor_only, with_actuator) = designs();
+    assert_eq!(
+        parameter_of(sensor_only.sensor_only_controller::<3, 1>(0.0)),
+        "sample_period"
+    );
+    assert_eq!(
+        dimension_of(sensor_only.sensor_only_controller::<3, 2>(0.01)),
+        "B2"
+    );
+    assert_eq!(
+        dimension_of(sensor_only.sensor_only_controller::<2, 1>(0.01)),
+        "Φ"
+    );
+    assert_eq!(
+        parameter_of(with_actuator.siso_controller::<3>(f64::NAN, (0.0, 0.0))),
+        "sample_period"
+    );
+    assert_eq!(
+        dimension_of(with_actuator.siso_controller::<4>(0.01, (0.0, 0.0))),
+        "Φ"
+    );
+    assert!(matches!(
+        sensor_only.mimo_controller::<3, 1>(0.01, [(0.0, 0.0)]),
+        Err(ControlError::ChannelCountMismatch { found: 0, .. })
+    ));
+    assert!(matches!(
+        with_actuator.mimo_controller::<3, 2>(0.01, [(0.0, 0.0); 2]),
+        Err(ControlError::ChannelCountMismatch {
+            expected: 1,
+            found: 2,
+            ..
+        })
+    ));
+    assert!(matches!(
+        with_actuator.mimo_controller::<3, 1>(0.01, [(0.0, 5.0)]),
+        Err(ControlError::Plant(
+            PlantError::InitialOutputOutsideLoop { .. }
+        ))
+    ));
+    assert_eq!(
+        parameter_of(with_actuator.mimo_controller::<3, 1>(-1.0, [(0.0, 0.0)])),
+        "sample_period"
+    );
+}
