@@ -6,6 +6,7 @@
 
 mod allocation;
 mod common;
+mod errors_inventory;
 mod integration;
 mod loops;
 mod monte_carlo;
