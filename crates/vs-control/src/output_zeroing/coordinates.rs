@@ -42,6 +42,9 @@ impl OutputCoordinates {
     /// # Errors
     /// The errors of [`check_assumption_2_1`]; [`ControlError::Design`] if the SVD fails.
     pub fn new(sys: &StateSpace) -> Result<Self, ControlError> {
+        // Checked first: it refuses more outputs than states (CB is then singular) before
+        // n − m is formed.
+        check_assumption_2_1(sys)?;
         let c = sys.c();
         let (m, n) = (c.nrows(), c.ncols());
         let svd = c.svd().map_err(|_| DesignError::NoConvergence {

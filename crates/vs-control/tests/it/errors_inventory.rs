@@ -486,3 +486,23 @@ fn output_zeroing_controllers() {
         "sample_period"
     );
 }
+
+#[test]
+fn output_coordinates_refuse_more_outputs_than_states() {
+    use vs_control::output_zeroing::OutputCoordinates;
+    // One state, two inputs and two outputs: CB (2×2) has rank 1 at most.
+    let sys = vs_design::StateSpace::strictly_proper(
+        vs_design::dense::from_rows("A", &[&[-1.0]]).unwrap(),
+        vs_design::dense::from_rows("B", &[&[1.0, 2.0]]).unwrap(),
+        vs_design::dense::from_rows("C", &[&[1.0], &[3.0]]).unwrap(),
+    )
+    .unwrap();
+    let err = OutputCoordinates::new(&sys).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            vs_control::ControlError::SingularOutputInputMatrix { .. }
+        ),
+        "{err:?}"
+    );
+}

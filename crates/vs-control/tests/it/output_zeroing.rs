@@ -259,10 +259,21 @@ fn bad_input_is_refused_with_its_variant() {
         OutputCoordinates::with_complement(&sys, n.as_ref()),
         Err(ControlError::SingularTransformation { .. })
     ));
-    assert!(matches!(
-        ReducedOrderObserver::with_gain(&coords, Mat::<f64>::zeros(3, 1).as_ref()),
-        Ok(_) | Err(ControlError::InvalidParameter { .. })
-    ));
+    // L = 0 leaves A11 + L A21 = A11: accepted exactly when A11 is Hurwitz, which is
+    // decided here from A11's own eigenvalues.
+    let a11_stable = vs_design::dense::eigenvalues(coords.a11())
+        .unwrap()
+        .iter()
+        .all(|l| l.re < 0.0);
+    let zero_gain = ReducedOrderObserver::with_gain(&coords, Mat::<f64>::zeros(3, 1).as_ref());
+    if a11_stable {
+        assert!(zero_gain.is_ok(), "{zero_gain:?}");
+    } else {
+        assert!(
+            matches!(zero_gain, Err(ControlError::InvalidParameter { .. })),
+            "{zero_gain:?}"
+        );
+    }
     let unstable = Mat::from_fn(3, 1, |_, _| 100.0);
     assert!(matches!(
         ReducedOrderObserver::with_gain(&coords, unstable.as_ref()),
