@@ -121,14 +121,21 @@ pub(crate) fn rcond(m: MatRef<'_, f64>) -> Result<f64, DesignError> {
 }
 
 /// Returns `m⁻¹` (full-pivot LU), or [`DesignError::Singular`] naming `what` when its reciprocal
-/// condition (from the SVD) is below
-/// `min_rcond`.
+/// condition (from the SVD) is below `min_rcond`; [`DesignError::InvalidOption`] when
+/// `min_rcond` is negative or not finite.
 pub fn inverse(
     what: &'static str,
     m: MatRef<'_, f64>,
     min_rcond: f64,
 ) -> Result<Mat<f64>, DesignError> {
     check_square(what, m)?;
+    if !(min_rcond.is_finite() && min_rcond >= 0.0) {
+        return Err(DesignError::InvalidOption {
+            name: "min_rcond",
+            requirement: "finite and non-negative",
+            value: min_rcond,
+        });
+    }
     let r = rcond(m)?;
     if r.is_nan() || r <= min_rcond {
         return Err(DesignError::Singular { what, rcond: r });
@@ -275,6 +282,20 @@ mod tests {
         let b = [Complex64::new(-2.0, 0.0), Complex64::new(-1.0, 1e-3)];
         let d = relative_spectrum_distance(&a, &b);
         assert!((d - 1e-3 / 2.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn inverse_refuses_a_bad_tolerance() {
+        let a = from_rows("M", &[&[1.0, 2.0], &[2.0, 4.0]]).unwrap();
+        for bad in [f64::NAN, -1.0, f64::INFINITY] {
+            assert!(matches!(
+                inverse("M", a.as_ref(), bad),
+                Err(DesignError::InvalidOption {
+                    name: "min_rcond",
+                    ..
+                })
+            ));
+        }
     }
 
     #[test]

@@ -101,6 +101,7 @@ impl Integrator {
 /// not decay either.
 ///
 /// # Errors
+/// [`SimError::InvalidParameter`] for a step that is not finite and positive;
 /// [`SimError::UnstableStep`] naming the first violated mode, its |R(hλ)|, the step and the
 /// block; [`SimError::Design`] if the eigenvalue iteration fails.
 pub fn check_stability<const N: usize>(
@@ -109,6 +110,7 @@ pub fn check_stability<const N: usize>(
     a: &SMatrix<f64, N, N>,
     h: f64,
 ) -> Result<(), SimError> {
+    crate::propagator::check_step(h)?;
     let a = from_static(a);
     for lambda in eigenvalues(a.as_ref())? {
         if lambda.re >= 0.0 {

@@ -167,6 +167,13 @@ fn propagators() {
         check_stability("stiff", Integrator::Euler, &bad, 0.01),
         Err(SimError::Design(DesignError::NonFinite { .. }))
     ));
+    // A step that is not finite and positive is refused before any eigenvalue is looked at.
+    for h in [f64::NAN, -0.01, 0.0] {
+        assert!(matches!(
+            check_stability("stiff", Integrator::Rk4, &stiff, h),
+            Err(SimError::InvalidParameter { name: "step", .. })
+        ));
+    }
 }
 
 #[test]
