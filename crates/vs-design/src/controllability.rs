@@ -348,6 +348,8 @@ pub fn observability(
 ) -> Result<ControllabilityReport, DesignError> {
     let n = check_square("A", a)?;
     check_shape("C", c, c.nrows(), n)?;
+    // In C's own name and indices, not as an entry of the dual problem's Bᵀ.
+    check_finite("C", c)?;
     controllability(a.transpose(), c.transpose(), options)
 }
 
@@ -363,6 +365,7 @@ pub fn observability_decomposition(
 ) -> Result<KalmanDecomposition, DesignError> {
     let n = check_square("A", a)?;
     check_shape("C", c, c.nrows(), n)?;
+    check_finite("C", c)?;
     kalman_decomposition(a.transpose(), c.transpose(), options)
 }
 

@@ -255,8 +255,7 @@ fn controllability_functions() {
             })
         ));
     }
-    // A non-finite entry of C comes back from the dual problem, as entry (col, row) of "B":
-    // listed under "Found" in docs/errors.md.
+    // A non-finite entry of C is reported in C's own name and indices.
     let nan_c = with_nan(1, 2, (0, 1));
     for r in [
         observability(a.as_ref(), nan_c.as_ref(), &opts).map(|_| ()),
@@ -265,9 +264,9 @@ fn controllability_functions() {
         assert!(matches!(
             r,
             Err(DesignError::NonFinite {
-                what: "B",
-                row: 1,
-                col: 0,
+                what: "C",
+                row: 0,
+                col: 1,
                 ..
             })
         ));
