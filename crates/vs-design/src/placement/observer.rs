@@ -91,9 +91,13 @@ pub fn place_observer(
     if a.nrows() == a.ncols() {
         check_shape("C", c, c.nrows(), a.nrows())?;
     }
-    // Checked here so that a bad entry is reported in C's own name and indices, not as an
-    // entry of the dual problem's Bᵀ.
+    // Checked here so that a bad entry is reported in A's and C's own names and indices, not
+    // as an entry of the dual problem's Aᵀ or Bᵀ.
+    check_finite("A", a)?;
     check_finite("C", c)?;
+    if c.nrows() == 0 {
+        return Err(DesignError::Empty { what: "C" });
+    }
     let dual = place_poles(a.transpose(), c.transpose(), poles, options)?;
     let gain = dual.gain().transpose().to_owned();
     let closed = a - &gain * c;

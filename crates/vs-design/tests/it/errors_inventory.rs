@@ -609,21 +609,20 @@ fn placement_checks_a_b_and_rank_options() {
             ..
         })
     ));
-    // The observer's refusals of A and C that come back from the dual problem in its names:
-    // listed under "Found" in docs/errors.md.
+    // The observer reports bad A and C in their own names and indices.
     let c = mat(&[&[1.0, 0.0]]);
     assert!(matches!(
         place_observer(with_nan(2, 2, (1, 0)).as_ref(), c.as_ref(), &poles, &opts),
         Err(DesignError::NonFinite {
             what: "A",
-            row: 0,
-            col: 1,
+            row: 1,
+            col: 0,
             ..
         })
     ));
     assert!(matches!(
         place_observer(a.as_ref(), Mat::<f64>::zeros(0, 2).as_ref(), &poles, &opts),
-        Err(DesignError::Empty { what: "B" })
+        Err(DesignError::Empty { what: "C" })
     ));
     assert!(matches!(
         place_observer(a.as_ref(), c.as_ref(), &real(&[-1.0, -1.0]), &opts),
