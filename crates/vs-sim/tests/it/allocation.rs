@@ -4,12 +4,9 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use nalgebra::SVector;
-use vs_sim::closed_loop::{ClosedLoop, RunConfig};
-use vs_sim::elements::Passthrough;
-use vs_sim::propagator::{ExactZoh, NoBlock};
+use vs_sim::closed_loop::RunConfig;
 
-use crate::common::{SignLaw, double_integrator};
+use crate::common::unit_sign_loop;
 
 thread_local! {
     /// Allocations made by this thread (tests run on several threads).
@@ -44,22 +41,7 @@ static COUNTING: Counting = Counting;
 
 fn allocations_of_run(horizon: f64) -> usize {
     let h = 1e-3;
-    let mut sim = ClosedLoop {
-        plant: ExactZoh::new("plant", &double_integrator(), h).unwrap(),
-        plant_initial: SVector::<f64, 2>::new(1.0, 0.0),
-        model: NoBlock::new(h).unwrap(),
-        model_initial: SVector::zeros(),
-        reference: [],
-        disturbances: Vec::new(),
-        actuator: Passthrough,
-        sensor: Passthrough,
-        controller: SignLaw {
-            c: 1.0,
-            k: 1.0,
-            period: 1e-2,
-            s: 0.0,
-        },
-    };
+    let mut sim = unit_sign_loop(h, 1e-2);
     let config = RunConfig {
         horizon,
         decimation: 1,

@@ -5,6 +5,9 @@ use vs_control::{Controller, LoopMeasurement};
 use vs_design::StateSpace;
 use vs_design::dense::from_rows;
 use vs_plant::block::LinearSystem;
+use vs_sim::closed_loop::ClosedLoop;
+use vs_sim::elements::Passthrough;
+use vs_sim::propagator::{ExactZoh, NoBlock};
 
 /// An LTI model from rows, with C = I.
 pub(crate) fn linear<const N: usize, const M: usize>(
@@ -47,5 +50,36 @@ impl Controller for SignLaw {
     }
     fn diagnostics(&self, out: &mut [f64]) {
         out[0] = self.s;
+    }
+}
+
+/// The double integrator from x = (1, 0), discretised exactly at `h`, under the unit sign law
+/// (c = k = 1) sampled every `period`: the loop the run-error, stepping and allocation tests
+/// share.
+pub(crate) type UnitSignLoop =
+    ClosedLoop<ExactZoh<2, 1, 2>, NoBlock, Passthrough, Passthrough, SignLaw, 2, 0, 0>;
+
+/// Builds [`UnitSignLoop`].
+pub(crate) fn unit_sign_loop(h: f64, period: f64) -> UnitSignLoop {
+    ClosedLoop {
+        plant: ExactZoh::new("plant", &double_integrator(), h).unwrap(),
+        plant_initial: SVector::<f64, 2>::new(1.0, 0.0),
+        model: NoBlock::new(h).unwrap(),
+        model_initial: SVector::zeros(),
+        reference: [],
+        disturbances: Vec::new(),
+        actuator: Passthrough,
+        sensor: Passthrough,
+        controller: unit_sign_law(period),
+    }
+}
+
+/// The unit sign law (c = k = 1) sampled every `period`.
+pub(crate) fn unit_sign_law(period: f64) -> SignLaw {
+    SignLaw {
+        c: 1.0,
+        k: 1.0,
+        period,
+        s: 0.0,
     }
 }

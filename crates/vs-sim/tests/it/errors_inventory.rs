@@ -23,21 +23,12 @@ use vs_sim::scenarios::paper_b::{
 };
 use vs_sim::signals::Signal;
 
-use crate::common::{SignLaw, double_integrator, linear};
+use crate::common::{double_integrator, linear, unit_sign_law, unit_sign_loop};
 
 fn parameter_of<T: std::fmt::Debug>(r: Result<T, SimError>) -> &'static str {
     match r {
         Err(SimError::InvalidParameter { name, .. }) => name,
         other => panic!("expected InvalidParameter, got {other:?}"),
-    }
-}
-
-fn sign_law(period: f64) -> SignLaw {
-    SignLaw {
-        c: 1.0,
-        k: 1.0,
-        period,
-        s: 0.0,
     }
 }
 
@@ -179,17 +170,7 @@ fn propagators() {
 #[test]
 fn loop_start_step_and_run_without_trace() {
     let h = 1e-2;
-    let mut sim = ClosedLoop {
-        plant: ExactZoh::new("plant", &double_integrator(), h).unwrap(),
-        plant_initial: SVector::<f64, 2>::new(1.0, 0.0),
-        model: NoBlock::new(h).unwrap(),
-        model_initial: SVector::zeros(),
-        reference: [],
-        disturbances: Vec::new(),
-        actuator: Passthrough,
-        sensor: Passthrough,
-        controller: sign_law(2.5 * h),
-    };
+    let mut sim = unit_sign_loop(h, 2.5 * h);
     assert!(matches!(
         sim.start(),
         Err(SimError::PeriodNotMultiple { .. })
@@ -232,7 +213,7 @@ fn loop_start_step_and_run_without_trace() {
         disturbances: Vec::new(),
         actuator: Passthrough,
         sensor: Passthrough,
-        controller: sign_law(h),
+        controller: unit_sign_law(h),
     };
     let mut state = unstable.start().unwrap();
     let error = (0..5000)

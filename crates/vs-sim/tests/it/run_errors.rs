@@ -8,7 +8,7 @@ use vs_sim::elements::Passthrough;
 use vs_sim::integrator::Integrator;
 use vs_sim::propagator::{ExactZoh, ExplicitBlock, NoBlock};
 
-use crate::common::{SignLaw, double_integrator, linear};
+use crate::common::{linear, unit_sign_law, unit_sign_loop};
 
 fn config(horizon: f64) -> RunConfig {
     RunConfig {
@@ -17,29 +17,10 @@ fn config(horizon: f64) -> RunConfig {
     }
 }
 
-fn sign_law(period: f64) -> SignLaw {
-    SignLaw {
-        c: 1.0,
-        k: 1.0,
-        period,
-        s: 0.0,
-    }
-}
-
 #[test]
 fn controller_period_must_be_a_multiple_of_the_step() {
     let h = 1e-3;
-    let mut sim = ClosedLoop {
-        plant: ExactZoh::new("plant", &double_integrator(), h).unwrap(),
-        plant_initial: SVector::<f64, 2>::new(1.0, 0.0),
-        model: NoBlock::new(h).unwrap(),
-        model_initial: SVector::zeros(),
-        reference: [],
-        disturbances: Vec::new(),
-        actuator: Passthrough,
-        sensor: Passthrough,
-        controller: sign_law(2.5e-3),
-    };
+    let mut sim = unit_sign_loop(h, 2.5e-3);
     match sim.run(&config(1.0)) {
         Err(SimError::PeriodNotMultiple { ratio, .. }) => assert!((ratio - 2.5).abs() < 1e-12),
         other => panic!("unexpected {other:?}"),
@@ -117,7 +98,7 @@ fn diverging_state_is_reported_with_time_block_and_index() {
         disturbances: Vec::new(),
         actuator: Passthrough,
         sensor: Passthrough,
-        controller: sign_law(h),
+        controller: unit_sign_law(h),
     };
     match sim.run(&config(5.0)) {
         Err(SimError::NonFiniteState {

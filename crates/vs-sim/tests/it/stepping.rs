@@ -3,14 +3,11 @@
 //! on paper A's loop against the recorded trace and against the sampled-data solution of the
 //! double integrator under a held relay, computed by hand.
 
-use nalgebra::SVector;
 use vs_sim::SimError;
-use vs_sim::closed_loop::{ClosedLoop, RunConfig};
-use vs_sim::elements::Passthrough;
-use vs_sim::propagator::{ExactZoh, NoBlock};
+use vs_sim::closed_loop::RunConfig;
 use vs_sim::scenarios::paper_a::{PaperAConfig, paper_a_loop};
 
-use crate::common::{SignLaw, double_integrator};
+use crate::common::unit_sign_loop;
 
 #[test]
 fn stepped_states_are_the_rows_of_the_trace() {
@@ -63,22 +60,7 @@ fn relay_on_double_integrator_matches_hand_solution() {
     // but s stays positive over the first 0.1 s): x1(t) = 1 − t²/2, x2(t) = −t, exact under
     // ZOH.
     let h = 1e-3;
-    let mut sim = ClosedLoop {
-        plant: ExactZoh::new("plant", &double_integrator(), h).unwrap(),
-        plant_initial: SVector::<f64, 2>::new(1.0, 0.0),
-        model: NoBlock::new(h).unwrap(),
-        model_initial: SVector::zeros(),
-        reference: [],
-        disturbances: Vec::new(),
-        actuator: Passthrough,
-        sensor: Passthrough,
-        controller: SignLaw {
-            c: 1.0,
-            k: 1.0,
-            period: 1e-2,
-            s: 0.0,
-        },
-    };
+    let mut sim = unit_sign_loop(h, 1e-2);
     let end = sim.run_without_trace(0.1).unwrap();
     let t = end.time();
     assert_eq!(end.step_index(), 100);
