@@ -364,15 +364,27 @@ fn actuator_element(variation: Variation) -> Result<Hysteresis, SimError> {
     Ok(Hysteresis::new(params, 0.0, 0.0)?)
 }
 
-fn plant_block<const M: usize, const P: usize>(
+/// The output-feedback loop of the 747 (no reference model, no reference, no disturbance):
+/// the plant `sys` discretised exactly at the configuration's step from its initial state,
+/// with the given actuator and sensor banks and controller.
+fn output_feedback_loop<const M: usize, const P: usize, A, S, C>(
     sys: &StateSpace,
-    step: f64,
-) -> Result<ExactZoh<4, M, P>, SimError> {
-    ExactZoh::<4, M, P>::from_state_space("747 lateral", sys, step)
-}
-
-fn initial(config: &PaperBConfig) -> SVector<f64, 4> {
-    SVector::<f64, 4>::from_column_slice(&config.initial_state)
+    config: &PaperBConfig,
+    actuator: A,
+    sensor: S,
+    controller: C,
+) -> Result<ClosedLoop<ExactZoh<4, M, P>, NoBlock, A, S, C, 4, 0, 0>, SimError> {
+    Ok(ClosedLoop {
+        plant: ExactZoh::<4, M, P>::from_state_space("747 lateral", sys, config.step)?,
+        plant_initial: SVector::<f64, 4>::from_column_slice(&config.initial_state),
+        model: NoBlock::new(config.step)?,
+        model_initial: SVector::zeros(),
+        reference: [],
+        disturbances: Vec::new(),
+        actuator,
+        sensor,
+        controller,
+    })
 }
 
 /// The SISO loop with sensor hysteresis only.
@@ -381,17 +393,13 @@ fn initial(config: &PaperBConfig) -> SVector<f64, 4> {
 /// Errors of the design, control and simulation layers.
 pub fn sensor_only_loop(config: &PaperBConfig) -> Result<SensorOnlyLoop, SimError> {
     let design = siso_design(config, false)?;
-    Ok(ClosedLoop {
-        plant: plant_block(&siso_plant()?, config.step)?,
-        plant_initial: initial(config),
-        model: NoBlock::new(config.step)?,
-        model_initial: SVector::zeros(),
-        reference: [],
-        disturbances: Vec::new(),
-        actuator: Passthrough,
-        sensor: [sensor_element(config.variation, config.initial_state[1])?],
-        controller: design.sensor_only_controller::<3, 1>(config.controller_period)?,
-    })
+    output_feedback_loop(
+        &siso_plant()?,
+        config,
+        Passthrough,
+        [sensor_element(config.variation, config.initial_state[1])?],
+        design.sensor_only_controller::<3, 1>(config.controller_period)?,
+    )
 }
 
 /// The SISO loop with actuator and sensor hysteresis.
@@ -400,17 +408,13 @@ pub fn sensor_only_loop(config: &PaperBConfig) -> Result<SensorOnlyLoop, SimErro
 /// Errors of the design, control and simulation layers.
 pub fn siso_loop(config: &PaperBConfig) -> Result<SisoLoop, SimError> {
     let design = siso_design(config, true)?;
-    Ok(ClosedLoop {
-        plant: plant_block(&siso_plant()?, config.step)?,
-        plant_initial: initial(config),
-        model: NoBlock::new(config.step)?,
-        model_initial: SVector::zeros(),
-        reference: [],
-        disturbances: Vec::new(),
-        actuator: [actuator_element(config.variation)?],
-        sensor: [sensor_element(config.variation, config.initial_state[1])?],
-        controller: design.siso_controller::<3>(config.controller_period, (0.0, 0.0))?,
-    })
+    output_feedback_loop(
+        &siso_plant()?,
+        config,
+        [actuator_element(config.variation)?],
+        [sensor_element(config.variation, config.initial_state[1])?],
+        design.siso_controller::<3>(config.controller_period, (0.0, 0.0))?,
+    )
 }
 
 /// The 2×2 MIMO loop.
@@ -420,23 +424,19 @@ pub fn siso_loop(config: &PaperBConfig) -> Result<SisoLoop, SimError> {
 pub fn mimo_loop(config: &PaperBConfig) -> Result<MimoLoop, SimError> {
     let design = mimo_design(config)?;
     let x0 = config.initial_state;
-    Ok(ClosedLoop {
-        plant: plant_block(&mimo_plant()?, config.step)?,
-        plant_initial: initial(config),
-        model: NoBlock::new(config.step)?,
-        model_initial: SVector::zeros(),
-        reference: [],
-        disturbances: Vec::new(),
-        actuator: [
+    output_feedback_loop(
+        &mimo_plant()?,
+        config,
+        [
             actuator_element(config.variation)?,
             actuator_element(config.variation)?,
         ],
-        sensor: [
+        [
             sensor_element(config.variation, x0[1])?,
             sensor_element(config.variation, x0[2] + x0[3])?,
         ],
-        controller: design.mimo_controller::<2, 2>(config.controller_period, [(0.0, 0.0); 2])?,
-    })
+        design.mimo_controller::<2, 2>(config.controller_period, [(0.0, 0.0); 2])?,
+    )
 }
 
 /// The classical yaw damper `δr = K (s/(s + a)) y_m` (positive feedback of the measured yaw
@@ -505,19 +505,15 @@ impl Controller for YawDamper {
 /// # Errors
 /// Errors of the plant and simulation layers.
 pub fn yaw_damper_loop(config: &PaperBConfig) -> Result<YawDamperLoop, SimError> {
-    Ok(ClosedLoop {
-        plant: plant_block(&siso_plant()?, config.step)?,
-        plant_initial: initial(config),
-        model: NoBlock::new(config.step)?,
-        model_initial: SVector::zeros(),
-        reference: [],
-        disturbances: Vec::new(),
-        actuator: [actuator_element(config.variation)?],
-        sensor: [sensor_element(config.variation, config.initial_state[1])?],
-        controller: YawDamper::new(
+    output_feedback_loop(
+        &siso_plant()?,
+        config,
+        [actuator_element(config.variation)?],
+        [sensor_element(config.variation, config.initial_state[1])?],
+        YawDamper::new(
             YAW_DAMPER_GAIN,
             YAW_DAMPER_WASHOUT,
             config.controller_period,
         )?,
-    })
+    )
 }
