@@ -13,6 +13,11 @@ use crate::plot::{Figure, register_fonts, write_figure};
 use crate::report::Report;
 use crate::summary::Summary;
 
+/// Turns any error into the message the command prints.
+pub fn e(x: impl std::fmt::Display) -> String {
+    x.to_string()
+}
+
 /// Which sections to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Only {

@@ -18,11 +18,8 @@ use vs_sim::trace::Trace;
 use super::Context;
 use crate::plot::{Figure, Panel, Series, thin};
 use crate::report::{complex_list, matrix, num};
+use crate::reproduce::e;
 use crate::summary::Check;
-
-fn e(x: impl std::fmt::Display) -> String {
-    x.to_string()
-}
 
 const HORIZON: f64 = 8.0;
 const LAYER: f64 = 0.02;

@@ -13,11 +13,8 @@ use super::simulation::{RunResult, metrics};
 use crate::plot::{Figure, Panel, Series, thin};
 use crate::report::num;
 use crate::reproduce::Context;
+use crate::reproduce::e;
 use crate::summary::Check;
-
-fn e(x: impl std::fmt::Display) -> String {
-    x.to_string()
-}
 
 fn line(
     trace: &vs_sim::trace::Trace,

@@ -10,11 +10,8 @@ use super::simulation::metrics;
 use crate::plot::{Figure, Panel, Series};
 use crate::report::num;
 use crate::reproduce::Context;
+use crate::reproduce::e;
 use crate::summary::Check;
-
-fn e(x: impl std::fmt::Display) -> String {
-    x.to_string()
-}
 
 /// A metric of the campaign: summary key, report label, extractor.
 type MetricSpec = (&'static str, &'static str, fn(&RunMetrics) -> Option<f64>);

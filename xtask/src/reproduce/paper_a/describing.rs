@@ -13,11 +13,8 @@ use vs_plant::nonlinear::Backlash;
 use crate::plot::{Figure, Panel, Series};
 use crate::report::num;
 use crate::reproduce::Context;
+use crate::reproduce::e;
 use crate::summary::Check;
-
-fn e(x: impl std::fmt::Display) -> String {
-    x.to_string()
-}
 
 /// The printed appendix formula, typo included: N = (B1 + j A1)/M with
 /// A1 = (2D/(πM)) (2D/M − 1) M.

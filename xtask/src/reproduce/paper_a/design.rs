@@ -19,11 +19,8 @@ use vs_sim::scenarios::paper_a::{PAPER_A_SLIDING_POLES, computed_surface};
 
 use crate::report::{complex_list, matrix, num};
 use crate::reproduce::Context;
+use crate::reproduce::e;
 use crate::summary::Check;
-
-fn e(x: impl std::fmt::Display) -> String {
-    x.to_string()
-}
 
 fn record_list(ctx: &mut Context, name: &str, zs: &[Complex64], check: Check) {
     for (k, z) in zs.iter().enumerate() {

@@ -12,11 +12,8 @@ use vs_sim::trace::Trace;
 use crate::plot::{Figure, Panel, Series, thin};
 use crate::report::num;
 use crate::reproduce::Context;
+use crate::reproduce::e;
 use crate::summary::Check;
-
-fn e(x: impl std::fmt::Display) -> String {
-    x.to_string()
-}
 
 /// Open loop: the model-following feedforward `u = B_p⁺ B_m r` (= 0.9 r) and no feedback.
 struct Feedforward {
