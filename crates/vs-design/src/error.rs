@@ -72,6 +72,18 @@ pub enum DesignError {
         /// The value given.
         pole: Complex64,
     },
+    /// A method that needs a strictly proper system was given a nonzero feedthrough D.
+    #[error("{what} needs D = 0, but D[{row}, {col}] = {value}")]
+    NonzeroFeedthrough {
+        /// The method or model that needs D = 0.
+        what: &'static str,
+        /// Row of the first nonzero entry of D.
+        row: usize,
+        /// Column of that entry.
+        col: usize,
+        /// Its value.
+        value: f64,
+    },
     /// A tolerance or limit in an options struct is out of range.
     #[error("option {name} must be {requirement}, found {value}")]
     InvalidOption {

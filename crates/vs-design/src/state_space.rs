@@ -110,6 +110,28 @@ impl StateSpace {
         self.d.as_ref()
     }
 
+    /// Checks that the model is strictly proper (D = 0), as methods built on `y = Cx` need.
+    ///
+    /// # Errors
+    /// [`DesignError::NonzeroFeedthrough`] naming `what` (the method that needs D = 0) and the
+    /// first nonzero entry of D in column-major order.
+    pub fn require_strictly_proper(&self, what: &'static str) -> Result<(), DesignError> {
+        for col in 0..self.d.ncols() {
+            for row in 0..self.d.nrows() {
+                let value = self.d[(row, col)];
+                if value != 0.0 {
+                    return Err(DesignError::NonzeroFeedthrough {
+                        what,
+                        row,
+                        col,
+                        value,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Number of states n.
     pub fn n_states(&self) -> usize {
         self.a.nrows()

@@ -104,15 +104,7 @@ pub fn zero_dynamics_zeros(sys: &StateSpace) -> Result<Vec<Complex64>, DesignErr
             cols: n,
         });
     }
-    if frobenius(sys.d()) != 0.0 {
-        return Err(DesignError::DimensionMismatch {
-            what: "D (must be zero for the zero-dynamics method)",
-            expected_rows: 0,
-            expected_cols: 0,
-            rows: p,
-            cols: m,
-        });
-    }
+    sys.require_strictly_proper("the zero-dynamics method")?;
     let analysis = sliding_mode_analysis(sys.a(), sys.b(), sys.c())?;
     Ok(analysis.sliding_eigenvalues().to_vec())
 }
@@ -158,10 +150,15 @@ mod tests {
         let z = invariant_zeros(&sys).unwrap();
         assert_eq!(z.len(), 1);
         assert!((z[0].re + 2.0).abs() < 1e-12);
-        assert!(matches!(
+        assert_eq!(
             zero_dynamics_zeros(&sys),
-            Err(DesignError::DimensionMismatch { .. })
-        ));
+            Err(DesignError::NonzeroFeedthrough {
+                what: "the zero-dynamics method",
+                row: 0,
+                col: 0,
+                value: 1.0,
+            })
+        );
     }
 
     #[test]

@@ -275,7 +275,8 @@ fn abs(m: MatRef<'_, f64>) -> Mat<f64> {
 /// # Errors
 /// Dimension and finiteness errors; [`DesignError::Singular`] (as
 /// [`ControlError::Design`]) when C B̂_p is singular; [`ControlError::InputUncertaintyTooLarge`]
-/// when β ≥ 1; [`ControlError::InvalidParameter`] for η ≤ 0, k₀ < 0 or a bad layer width.
+/// when β ≥ 1; [`ControlError::InvalidParameter`] for η ≤ 0, k₀ < 0, a negative or non-finite
+/// Erzberger tolerance or a bad layer width.
 pub fn design_model_following(
     plant: &UncertainPlant,
     a_m: MatRef<'_, f64>,
@@ -303,6 +304,13 @@ pub fn design_model_following(
         return Err(ControlError::InvalidParameter {
             name: "gain_floor",
             value: options.gain_floor,
+            requirement: "finite and non-negative",
+        });
+    }
+    if !(options.erzberger_tolerance.is_finite() && options.erzberger_tolerance >= 0.0) {
+        return Err(ControlError::InvalidParameter {
+            name: "erzberger_tolerance",
+            value: options.erzberger_tolerance,
             requirement: "finite and non-negative",
         });
     }

@@ -42,16 +42,7 @@ pub fn check_assumption_2_1(sys: &StateSpace) -> Result<PlantCheck, ControlError
         }
         .into());
     }
-    if sys.d().norm_l2() != 0.0 {
-        return Err(DesignError::DimensionMismatch {
-            what: "D (paper B's plant is strictly proper: D must be zero)",
-            expected_rows: 0,
-            expected_cols: 0,
-            rows: p,
-            cols: m,
-        }
-        .into());
-    }
+    sys.require_strictly_proper("paper B's output zeroing (a strictly proper plant)")?;
     let cb = sys.c() * sys.b();
     if let Err(DesignError::Singular { rcond, .. }) = inverse("CB", cb.as_ref(), MIN_RCOND_CB) {
         return Err(ControlError::SingularOutputInputMatrix { rcond });

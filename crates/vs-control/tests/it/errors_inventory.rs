@@ -191,18 +191,17 @@ fn model_following_design() {
         ..opts
     };
     assert_eq!(parameter_of(design(&a_m, &b_m, &c, &floor)), "gain_floor");
-    // A bad Erzberger tolerance comes back under erzberger's own argument name (see Found).
-    let tolerance = ModelFollowingOptions {
-        erzberger_tolerance: -1.0,
-        ..opts
-    };
-    assert!(matches!(
-        design(&a_m, &b_m, &c, &tolerance),
-        Err(ControlError::Design(DesignError::InvalidOption {
-            name: "relative_tolerance",
-            ..
-        }))
-    ));
+    // A bad Erzberger tolerance is refused under the option's own name, before any analysis.
+    for bad in [-1.0, f64::NAN, f64::INFINITY] {
+        let tolerance = ModelFollowingOptions {
+            erzberger_tolerance: bad,
+            ..opts
+        };
+        assert_eq!(
+            parameter_of(design(&a_m, &b_m, &c, &tolerance)),
+            "erzberger_tolerance"
+        );
+    }
     // The switching-surface design's refusals pass through.
     assert!(matches!(
         design_model_following_from_poles(
@@ -277,11 +276,19 @@ fn plant_check_and_coordinates() {
         .unwrap();
     assert!(dimension_of(check_assumption_2_1(&two_outputs)).starts_with("C "));
     assert!(dimension_of(OutputCoordinates::new(&two_outputs)).starts_with("C "));
-    // A feedthrough D ≠ 0 is reported as a dimension mismatch of D (see Found).
+    // A feedthrough D ≠ 0 is refused for its value, naming the entry.
     let with_d = sys
-        .with_output(sys.c().to_owned(), Mat::from_fn(1, 1, |_, _| 1.0))
+        .with_output(sys.c().to_owned(), Mat::from_fn(1, 1, |_, _| 0.25))
         .unwrap();
-    assert!(dimension_of(check_assumption_2_1(&with_d)).starts_with("D "));
+    assert!(matches!(
+        check_assumption_2_1(&with_d),
+        Err(ControlError::Design(DesignError::NonzeroFeedthrough {
+            row: 0,
+            col: 0,
+            value: 0.25,
+            ..
+        }))
+    ));
     assert_eq!(
         dimension_of(OutputCoordinates::with_complement(
             &sys,

@@ -164,6 +164,20 @@ fn state_space_constructors() {
         sys.with_output(Mat::zeros(1, 2), Mat::zeros(1, 2)),
         Err(DesignError::DimensionMismatch { what: "D", .. })
     ));
+    // D = 0 passes; the first nonzero entry (column-major) is named with its value.
+    assert_eq!(sys.require_strictly_proper("test"), Ok(()));
+    let mut d = Mat::<f64>::zeros(2, 1);
+    d[(1, 0)] = -3.0;
+    let with_d = sys.with_output(Mat::identity(2, 2), d).unwrap();
+    assert_eq!(
+        with_d.require_strictly_proper("test"),
+        Err(DesignError::NonzeroFeedthrough {
+            what: "test",
+            row: 1,
+            col: 0,
+            value: -3.0,
+        })
+    );
 }
 
 #[test]
