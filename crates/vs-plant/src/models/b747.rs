@@ -181,32 +181,26 @@ impl B747Lateral {
         let n = if pole.is_some() { 5 } else { 4 };
         let mut a = Mat::<f64>::zeros(n, n);
         let mut b_full = Mat::<f64>::zeros(n, 2);
-        for i in 0..4 {
-            for j in 0..4 {
-                a[(i, j)] = B747_A[i][j];
+        for (i, (a_row, &[rudder, aileron])) in B747_A.iter().zip(&B747_B).enumerate() {
+            for (j, &entry) in a_row.iter().enumerate() {
+                a[(i, j)] = entry;
             }
-            b_full[(i, 1)] = B747_B[i][1];
-        }
-        match pole {
-            Some(p) => {
-                for i in 0..4 {
-                    a[(i, 4)] = B747_B[i][0];
-                }
-                a[(4, 4)] = -p;
-                b_full[(4, 0)] = p;
-            }
-            None => {
-                for i in 0..4 {
-                    b_full[(i, 0)] = B747_B[i][0];
-                }
+            b_full[(i, 1)] = aileron;
+            // The rudder drives the servo state when there is one, the airframe otherwise.
+            match pole {
+                Some(_) => a[(i, 4)] = rudder,
+                None => b_full[(i, 0)] = rudder,
             }
         }
-        let columns: &[usize] = match self.inputs {
-            B747Inputs::RudderAndAileron => &[0, 1],
-            B747Inputs::Rudder => &[0],
-            B747Inputs::Aileron => &[1],
+        if let Some(p) = pole {
+            a[(4, 4)] = -p;
+            b_full[(4, 0)] = p;
+        }
+        let b = match self.inputs {
+            B747Inputs::RudderAndAileron => b_full,
+            B747Inputs::Rudder => b_full.as_ref().subcols(0, 1).to_owned(),
+            B747Inputs::Aileron => b_full.as_ref().subcols(1, 1).to_owned(),
         };
-        let b = Mat::from_fn(n, columns.len(), |i, j| b_full[(i, columns[j])]);
         let c = match &self.outputs {
             OutputSelection::States(list) => selection_matrix(list, n)?,
             OutputSelection::Matrix(c) => {
@@ -226,7 +220,7 @@ fn selection_matrix(list: &[LateralOutput], n_states: usize) -> Result<Mat<f64>,
         return Err(PlantError::EmptyOutputSelection);
     }
     for (second, out) in list.iter().enumerate() {
-        if let Some(first) = list[..second].iter().position(|o| o == out) {
+        if let Some(first) = list.iter().take(second).position(|o| o == out) {
             return Err(PlantError::RepeatedOutput {
                 output: out.name(),
                 first,
@@ -234,9 +228,11 @@ fn selection_matrix(list: &[LateralOutput], n_states: usize) -> Result<Mat<f64>,
             });
         }
     }
-    Ok(Mat::from_fn(list.len(), n_states, |i, j| {
-        if list[i].state_index() == j { 1.0 } else { 0.0 }
-    }))
+    let mut c = Mat::zeros(list.len(), n_states);
+    for (i, out) in list.iter().enumerate() {
+        c[(i, out.state_index())] = 1.0;
+    }
+    Ok(c)
 }
 
 /// Rudder to yaw rate, four states (paper B's SISO plant without servo).

@@ -117,7 +117,8 @@ impl DcMotor {
     pub fn linearise(&self, op: &OperatingPoint, control: MotorControl) -> PaperAForm {
         let jac = self.jacobian(&op.state());
         let mut a = SMatrix::<f64, 5, 5>::zeros();
-        a[(0, 1)] = -1.0;
+        // ẋ1 = −x2.
+        a.m12 = -1.0;
         a.fixed_view_mut::<4, 4>(1, 1).copy_from(&jac.state);
         let column = match control {
             MotorControl::Armature => 0,

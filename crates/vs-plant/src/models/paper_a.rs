@@ -95,7 +95,8 @@ pub const PAPER_A_MAM_INV: [[f64; 4]; 4] = [
 /// entries, on the full state).
 pub const PAPER_A_C: [f64; 5] = [-0.545, -0.398, -0.398, 1.0, 0.0];
 
-/// The states of the full model kept in the reduced model (0-based): x1, x2, x4, x5.
+/// The states of the full model kept in the reduced model (0-based, increasing): x1, x2, x4,
+/// x5.
 pub const PAPER_A_REDUCED_STATES: [usize; 4] = [0, 1, 3, 4];
 
 /// Chosen motor speed at the operating point, ω'_0 = 1 p.u. = 180 rad/s (see the module doc).
@@ -159,11 +160,21 @@ pub fn paper_a_reconstruction() -> PaperAReconstruction {
 }
 
 fn square<const N: usize>(rows: &[[f64; N]; N]) -> Mat<f64> {
-    Mat::from_fn(N, N, |i, j| rows[i][j])
+    let mut m = Mat::zeros(N, N);
+    for (i, row) in rows.iter().enumerate() {
+        for (j, &entry) in row.iter().enumerate() {
+            m[(i, j)] = entry;
+        }
+    }
+    m
 }
 
 fn column<const N: usize>(entries: &[f64; N]) -> Mat<f64> {
-    Mat::from_fn(N, 1, |i, _| entries[i])
+    let mut m = Mat::zeros(N, 1);
+    for (i, &entry) in entries.iter().enumerate() {
+        m[(i, 0)] = entry;
+    }
+    m
 }
 
 /// The printed plant (A_p, B_p) with the full state as output (C = I, D = 0).
@@ -212,9 +223,23 @@ pub fn paper_a_model_system() -> Result<LinearSystem<5, 1, 5>, PlantError> {
 /// # Errors
 /// As [`paper_a_plant`].
 pub fn paper_a_reduced_model() -> Result<StateSpace, PlantError> {
-    let keep = PAPER_A_REDUCED_STATES;
-    let a = Mat::from_fn(4, 4, |i, j| PAPER_A_AM[keep[i]][keep[j]]);
-    let b = Mat::from_fn(4, 1, |i, _| PAPER_A_BM[keep[i]]);
+    // The kept states in increasing order, as `PAPER_A_REDUCED_STATES` lists them.
+    fn kept<T>(entries: &[T]) -> impl Iterator<Item = &T> {
+        entries
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| PAPER_A_REDUCED_STATES.contains(k))
+            .map(|(_, entry)| entry)
+    }
+    let n = PAPER_A_REDUCED_STATES.len();
+    let mut a = Mat::zeros(n, n);
+    let mut b = Mat::zeros(n, 1);
+    for (i, (row, &b_entry)) in kept(&PAPER_A_AM).zip(kept(&PAPER_A_BM)).enumerate() {
+        for (j, &entry) in kept(row).enumerate() {
+            a[(i, j)] = entry;
+        }
+        b[(i, 0)] = b_entry;
+    }
     Ok(StateSpace::from_pair(a, b)?)
 }
 

@@ -22,34 +22,40 @@ use crate::PlantError;
 impl HysteresisParams {
     pub(crate) fn ascending_curve(&self) -> Piecewise {
         match self.corners() {
-            None => Piecewise::new(
-                &[Point {
+            None => {
+                let knot = Point {
                     v: self.c_r(),
                     u: 0.0,
-                }],
-                self.m_r(),
-                self.m_r(),
-            ),
+                };
+                Piecewise::new([knot; 4], self.m_r(), self.m_r())
+            }
             Some(c) => {
                 let (m_i, m_s) = self.outer_slopes();
-                Piecewise::new(&[c.bottom_left, c.bottom_right, c.top_right], m_i, m_s)
+                Piecewise::new(
+                    [c.bottom_left, c.bottom_right, c.top_right, c.top_right],
+                    m_i,
+                    m_s,
+                )
             }
         }
     }
 
     pub(crate) fn descending_curve(&self) -> Piecewise {
         match self.corners() {
-            None => Piecewise::new(
-                &[Point {
+            None => {
+                let knot = Point {
                     v: self.c_l(),
                     u: 0.0,
-                }],
-                self.m_l(),
-                self.m_l(),
-            ),
+                };
+                Piecewise::new([knot; 4], self.m_l(), self.m_l())
+            }
             Some(c) => {
                 let (m_i, m_s) = self.outer_slopes();
-                Piecewise::new(&[c.bottom_left, c.top_left, c.top_right], m_i, m_s)
+                Piecewise::new(
+                    [c.bottom_left, c.top_left, c.top_right, c.top_right],
+                    m_i,
+                    m_s,
+                )
             }
         }
     }
@@ -134,30 +140,33 @@ impl SensorInverse {
     pub fn new(params: &HysteresisParams) -> Result<Self, PlantError> {
         let ascending = params.ascending_curve();
         let descending = params.descending_curve();
-        let mut abscissae = [0.0; 4];
-        let mut n = 0;
-        for p in ascending.knots().iter().chain(descending.knots()) {
-            if !abscissae[..n].contains(&p.v) && n < 4 {
-                abscissae[n] = p.v;
-                n += 1;
+        // The corners of both boundaries: at most four distinct abscissae (P_bl, P_br, P_tr
+        // on the ascending one, P_bl, P_tl, P_tr on the descending one).
+        let [a0, a1, a2, a3] = ascending.knots().map(|p| p.v);
+        let [d0, d1, d2, d3] = descending.knots().map(|p| p.v);
+        let mut abscissae = [a0, a1, a2, a3, d0, d1, d2, d3];
+        abscissae.sort_by(f64::total_cmp);
+        // The distinct abscissae in increasing order, the last repeated to fill four knots.
+        let [.., largest] = abscissae;
+        let mut distinct = [largest; 4];
+        let mut slots = distinct.iter_mut();
+        let mut previous = None;
+        for v in abscissae {
+            if previous != Some(v) {
+                previous = Some(v);
+                if let Some(slot) = slots.next() {
+                    *slot = v;
+                }
             }
         }
-        let abscissae = &mut abscissae[..n];
-        abscissae.sort_by(f64::total_cmp);
-        let mut knots = [Point { v: 0.0, u: 0.0 }; 4];
-        for (knot, &v) in knots.iter_mut().zip(abscissae.iter()) {
-            *knot = Point {
-                v,
-                u: 0.5 * (params.ascending(v) + params.descending(v)),
-            };
-        }
-        let knots = &knots[..n];
-        for w in knots.windows(2) {
-            if w[1].u <= w[0].u {
-                return Err(PlantError::NotStrictlyIncreasing {
-                    from: w[0].v,
-                    to: w[1].v,
-                });
+        let knots = distinct.map(|v| Point {
+            v,
+            u: 0.5 * (params.ascending(v) + params.descending(v)),
+        });
+        let segments = knots.iter().zip(knots.iter().skip(1));
+        for (a, b) in segments.filter(|(a, b)| a.v < b.v) {
+            if b.u <= a.u {
+                return Err(PlantError::NotStrictlyIncreasing { from: a.v, to: b.v });
             }
         }
         let (left, right) = match params.coefficients() {

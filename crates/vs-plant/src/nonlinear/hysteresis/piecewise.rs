@@ -5,47 +5,54 @@
 
 use super::params::Point;
 
-/// Knots sorted by abscissa, then the slopes of the left and right rays (both `> 0`).
+/// Four knots sorted by abscissa, then the slopes of the left and right rays (both `> 0`).
+///
+/// A function with fewer knots repeats its last one: a segment between two equal knots is
+/// never the one an evaluation or an inverse stops at (every search below has already
+/// stopped at the segment ending, or the ray starting, at that knot), so the padding does not
+/// change any value, and the fixed length leaves nothing to index out of bounds.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Piecewise {
     knots: [Point; 4],
-    len: usize,
     left_slope: f64,
     right_slope: f64,
 }
 
 impl Piecewise {
-    /// `knots` must be sorted by `v`, nondecreasing in `u`, and non-empty.
-    pub(crate) fn new(knots: &[Point], left_slope: f64, right_slope: f64) -> Self {
-        let mut store = [Point { v: 0.0, u: 0.0 }; 4];
-        let len = knots.len().min(4);
-        store[..len].copy_from_slice(&knots[..len]);
+    /// `knots` must be sorted by `v` and nondecreasing in `u`; fewer than four knots are
+    /// given by repeating the last.
+    pub(crate) fn new(knots: [Point; 4], left_slope: f64, right_slope: f64) -> Self {
         Self {
-            knots: store,
-            len,
+            knots,
             left_slope,
             right_slope,
         }
     }
 
-    pub(crate) fn knots(&self) -> &[Point] {
-        &self.knots[..self.len]
+    pub(crate) fn knots(&self) -> &[Point; 4] {
+        &self.knots
+    }
+
+    /// The segments between consecutive knots, left to right.
+    fn segments(&self) -> impl DoubleEndedIterator<Item = (Point, Point)> + '_ {
+        self.knots
+            .iter()
+            .copied()
+            .zip(self.knots.iter().copied().skip(1))
     }
 
     /// The value at `v`.
     pub(crate) fn eval(&self, v: f64) -> f64 {
-        let k = self.knots();
-        let first = k[0];
-        let last = k[k.len() - 1];
+        let [first, .., last] = self.knots;
         if v <= first.v {
             return first.u + self.left_slope * (v - first.v);
         }
         if v >= last.v {
             return last.u + self.right_slope * (v - last.v);
         }
-        for w in k.windows(2) {
-            if v <= w[1].v {
-                return interpolate_u(w[0], w[1], v);
+        for (a, b) in self.segments() {
+            if v <= b.v {
+                return interpolate_u(a, b, v);
             }
         }
         last.u
@@ -53,16 +60,14 @@ impl Piecewise {
 
     /// The smallest v with `f(v) ≥ u`.
     pub(crate) fn first_at_least(&self, u: f64) -> f64 {
-        let k = self.knots();
-        let first = k[0];
-        let last = k[k.len() - 1];
+        let [first, .., last] = self.knots;
         if u <= first.u {
             return first.v + (u - first.u) / self.left_slope;
         }
-        for w in k.windows(2) {
-            if u <= w[1].u {
-                // w[0].u < u ≤ w[1].u, so the segment rises strictly.
-                return interpolate_v(w[0], w[1], u);
+        for (a, b) in self.segments() {
+            if u <= b.u {
+                // a.u < u ≤ b.u, so the segment rises strictly.
+                return interpolate_v(a, b, u);
             }
         }
         last.v + (u - last.u) / self.right_slope
@@ -70,16 +75,14 @@ impl Piecewise {
 
     /// The largest v with `f(v) ≤ u`.
     pub(crate) fn last_at_most(&self, u: f64) -> f64 {
-        let k = self.knots();
-        let first = k[0];
-        let last = k[k.len() - 1];
+        let [first, .., last] = self.knots;
         if u >= last.u {
             return last.v + (u - last.u) / self.right_slope;
         }
-        for w in k.windows(2).rev() {
-            if u >= w[0].u {
-                // w[0].u ≤ u < w[1].u.
-                return interpolate_v(w[0], w[1], u);
+        for (a, b) in self.segments().rev() {
+            if u >= a.u {
+                // a.u ≤ u < b.u.
+                return interpolate_v(a, b, u);
             }
         }
         first.v + (u - first.u) / self.left_slope
@@ -101,9 +104,10 @@ mod tests {
     #[test]
     fn inverses_bracket_flat_pieces() {
         let f = Piecewise::new(
-            &[
+            [
                 Point { v: 0.0, u: 0.0 },
                 Point { v: 1.0, u: 1.0 },
+                Point { v: 2.0, u: 1.0 },
                 Point { v: 2.0, u: 1.0 },
             ],
             1.0,
