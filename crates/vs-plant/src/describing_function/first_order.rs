@@ -57,15 +57,31 @@ pub struct BacklashOperatingPoint {
 /// ```
 ///
 /// # Errors
-/// [`PlantError::InvalidParameter`] for a non-positive or non-finite `omega` (`ω`), or when
-/// `n` is not a phase lag in `(−π/2, 0]` with `Re N > 0` (named `arg N`, with its phase).
+/// [`PlantError::InvalidParameter`] for a non-positive or non-finite `omega` (`ω`); for a
+/// real part of `n` that is not finite and positive (`Re N`, with its value: N = 0, the
+/// amplitude inside the gap, lands here); for a non-finite imaginary part (`Im N`); for a
+/// phase lead, `Im N > 0` (`arg N`, with its phase).
 pub fn first_order_fit(n: Complex64, omega: f64) -> Result<FirstOrderFit, PlantError> {
     let omega = positive("ω", omega)?;
-    if !(n.re.is_finite() && n.im.is_finite()) || n.re <= 0.0 || n.im > 0.0 {
+    if !(n.re.is_finite() && n.re > 0.0) {
+        return Err(PlantError::InvalidParameter {
+            name: "Re N",
+            value: n.re,
+            requirement: "finite and > 0",
+        });
+    }
+    if !n.im.is_finite() {
+        return Err(PlantError::InvalidParameter {
+            name: "Im N",
+            value: n.im,
+            requirement: "finite",
+        });
+    }
+    if n.im > 0.0 {
         return Err(PlantError::InvalidParameter {
             name: "arg N",
             value: n.arg(),
-            requirement: "a phase lag in (−π/2, 0] with Re N > 0",
+            requirement: "a phase lag in (−π/2, 0]",
         });
     }
     Ok(FirstOrderFit {

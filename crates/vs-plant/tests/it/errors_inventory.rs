@@ -22,19 +22,37 @@ fn name_of<T: std::fmt::Debug>(r: Result<T, PlantError>) -> &'static str {
 
 #[test]
 fn first_order_fits() {
-    // Re N = 0: the amplitude is inside the gap, N = 0.
-    assert_eq!(
-        name_of(first_order_fit(Complex64::new(0.0, 0.0), 1.0)),
-        "arg N"
-    );
-    assert_eq!(
-        name_of(first_order_fit(Complex64::new(-0.5, -0.1), 1.0)),
-        "arg N"
-    );
+    // N = 0 (the amplitude is inside the gap): what fails is Re N > 0, reported with Re N.
+    assert!(matches!(
+        first_order_fit(Complex64::new(0.0, 0.0), 1.0),
+        Err(PlantError::InvalidParameter {
+            name: "Re N",
+            value: 0.0,
+            requirement: "finite and > 0",
+        })
+    ));
+    assert!(matches!(
+        first_order_fit(Complex64::new(-0.5, -0.1), 1.0),
+        Err(PlantError::InvalidParameter {
+            name: "Re N",
+            value: -0.5,
+            ..
+        })
+    ));
     assert_eq!(
         name_of(first_order_fit(Complex64::new(f64::NAN, -0.1), 1.0)),
-        "arg N"
+        "Re N"
     );
+    assert_eq!(
+        name_of(first_order_fit(Complex64::new(0.5, f64::INFINITY), 1.0)),
+        "Im N"
+    );
+    // A phase lead with Re N > 0 is a phase error, reported with the phase.
+    assert!(matches!(
+        first_order_fit(Complex64::new(1.0, 1.0), 1.0),
+        Err(PlantError::InvalidParameter { name: "arg N", value, .. })
+            if (value - std::f64::consts::FRAC_PI_4).abs() < 1e-15
+    ));
     // The describing function's own checks come first.
     assert_eq!(name_of(backlash_first_order_fit(-1.0, 1.0, 2.0, 1.0)), "D");
     assert_eq!(name_of(backlash_first_order_fit(1.0, 0.0, 2.0, 1.0)), "m");
@@ -144,7 +162,14 @@ fn hysteresis_constructors_and_states() {
             input: f64::NAN,
             output: 0.0
         })),
-        "v0"
+        "input"
+    );
+    assert_eq!(
+        name_of(element.set_state(HysteresisState {
+            input: 0.0,
+            output: f64::INFINITY
+        })),
+        "output"
     );
     // The nominal coefficients are checked first, under their own names.
     assert_eq!(

@@ -66,7 +66,7 @@ impl Hysteresis {
             input: initial_input,
             output: initial_output,
         };
-        check_state(&params, initial)?;
+        check_state(&params, initial, ["v0", "u0"])?;
         Ok(Self {
             params,
             initial,
@@ -108,9 +108,16 @@ pub(crate) fn next_output(params: &HysteresisParams, state: HysteresisState, v: 
     free.max(params.ascending(v)).min(params.descending(v))
 }
 
-fn check_state(params: &HysteresisParams, state: HysteresisState) -> Result<(), PlantError> {
-    crate::error::finite("v0", state.input)?;
-    crate::error::finite("u0", state.output)?;
+/// Checks that `state` is finite and inside the loop; a non-finite entry is reported under
+/// `names` (the constructor's argument names, or the state's field names).
+fn check_state(
+    params: &HysteresisParams,
+    state: HysteresisState,
+    names: [&'static str; 2],
+) -> Result<(), PlantError> {
+    let [input_name, output_name] = names;
+    crate::error::finite(input_name, state.input)?;
+    crate::error::finite(output_name, state.output)?;
     let lower = params.ascending(state.input);
     let upper = params.descending(state.input);
     if state.output < lower || state.output > upper {
@@ -152,7 +159,7 @@ impl ElementState for Hysteresis {
     }
 
     fn set_state(&mut self, state: HysteresisState) -> Result<(), PlantError> {
-        check_state(&self.params, state)?;
+        check_state(&self.params, state, ["input", "output"])?;
         self.state = state;
         Ok(())
     }
