@@ -32,7 +32,12 @@ pub fn from_rows(what: &'static str, rows: &[&[f64]]) -> Result<Mat<f64>, Design
             });
         }
     }
-    let m = Mat::from_fn(n_rows, n_cols, |i, j| rows[i][j]);
+    let mut m = Mat::zeros(n_rows, n_cols);
+    for (i, r) in rows.iter().enumerate() {
+        for (j, &entry) in r.iter().enumerate() {
+            m[(i, j)] = entry;
+        }
+    }
     check_finite(what, m.as_ref())?;
     Ok(m)
 }
@@ -202,11 +207,14 @@ pub fn relative_spectrum_distance(achieved: &[Complex64], requested: &[Complex64
         if matched == achieved.len() {
             break;
         }
-        if used_a[i] || used_r[j] {
+        let (Some(a_used), Some(r_used)) = (used_a.get_mut(i), used_r.get_mut(j)) else {
+            continue;
+        };
+        if *a_used || *r_used {
             continue;
         }
-        used_a[i] = true;
-        used_r[j] = true;
+        *a_used = true;
+        *r_used = true;
         matched += 1;
         worst = worst.max(d);
     }

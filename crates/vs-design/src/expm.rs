@@ -203,8 +203,12 @@ fn pade_low(a: MatRef<'_, f64>, coefficients: &[f64]) -> Result<Mat<f64>, Design
     let mut odd = Mat::<f64>::zeros(n, n);
     let mut v = Mat::<f64>::zeros(n, n);
     for pair in coefficients.chunks(2) {
-        v = combination(n, &[(1.0, v.as_ref()), (pair[0], power.as_ref())]);
-        if let Some(&b_odd) = pair.get(1) {
+        let (&b_even, odd_part) = match pair.split_first() {
+            Some(split) => split,
+            None => continue, // `chunks` yields no empty chunk
+        };
+        v = combination(n, &[(1.0, v.as_ref()), (b_even, power.as_ref())]);
+        if let Some(&b_odd) = odd_part.first() {
             odd = combination(n, &[(1.0, odd.as_ref()), (b_odd, power.as_ref())]);
         }
         power = &power * &a2;

@@ -174,7 +174,12 @@ fn pseudo_inverse_full_column_rank(b: MatRef<'_, f64>) -> Result<Mat<f64>, Desig
     let u = svd.U();
     let v = svd.V();
     Ok(Mat::from_fn(m, n, |i, j| {
-        (0..m).map(|k| v[(i, k)] * u[(j, k)] / sigma[k]).sum()
+        sigma
+            .iter()
+            .take(m)
+            .enumerate()
+            .map(|(k, &s_k)| v[(i, k)] * u[(j, k)] / s_k)
+            .sum()
     }))
 }
 
