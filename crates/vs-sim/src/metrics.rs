@@ -61,7 +61,20 @@ pub struct TrackingMetrics {
     pub itae: f64,
 }
 
-fn check_series(t: &[f64], values: &[f64]) -> Result<(), SimError> {
+/// The ends of a series accepted by [`check_series`].
+#[derive(Debug, Clone, Copy)]
+struct SeriesEnds {
+    /// The first sample time.
+    t_first: f64,
+    /// The last sample time.
+    t_last: f64,
+    /// The first value.
+    first_value: f64,
+}
+
+/// Checks that `values` has one sample per time, at least two samples and strictly
+/// increasing times, and returns the ends of the series.
+fn check_series(t: &[f64], values: &[f64]) -> Result<SeriesEnds, SimError> {
     if values.len() != t.len() {
         return Err(SimError::LengthMismatch {
             what: "samples and times",
@@ -69,23 +82,27 @@ fn check_series(t: &[f64], values: &[f64]) -> Result<(), SimError> {
             found: values.len(),
         });
     }
-    if t.len() < 2 {
+    let (&[t_first, .., t_last], &[first_value, ..]) = (t, values) else {
         return Err(SimError::LengthMismatch {
             what: "samples (at least 2)",
             expected: 2,
             found: t.len(),
         });
-    }
-    for w in t.windows(2) {
-        if w[1].partial_cmp(&w[0]) != Some(core::cmp::Ordering::Greater) {
+    };
+    for (previous, &next) in t.iter().zip(t.iter().skip(1)) {
+        if next.partial_cmp(previous) != Some(core::cmp::Ordering::Greater) {
             return Err(SimError::InvalidParameter {
                 name: "sample time",
-                value: w[1],
+                value: next,
                 requirement: "strictly increasing",
             });
         }
     }
-    Ok(())
+    Ok(SeriesEnds {
+        t_first,
+        t_last,
+        first_value,
+    })
 }
 
 fn positive(name: &'static str, value: f64) -> Result<(), SimError> {
@@ -112,11 +129,16 @@ pub fn sliding_metrics(
     u: &[f64],
     config: &SlidingMetricsConfig,
 ) -> Result<SlidingMetrics, SimError> {
-    check_series(t, s)?;
+    let ends = check_series(t, s)?;
     check_series(t, u)?;
     positive("band", config.band)?;
     positive("window", config.window)?;
-    let Some(reached) = s.iter().position(|v| v.abs() <= config.band) else {
+    let reaching = t
+        .iter()
+        .zip(s)
+        .enumerate()
+        .find_map(|(k, (&t_k, v))| (v.abs() <= config.band).then_some((k, t_k)));
+    let Some((reached, reaching_time)) = reaching else {
         return Ok(SlidingMetrics {
             reaching_time: None,
             sliding_band: None,
@@ -125,15 +147,16 @@ pub fn sliding_metrics(
             control_high_frequency_rms: None,
         });
     };
-    let t_after = &t[reached..];
-    let u_after = &u[reached..];
-    let sliding_band = s[reached..].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let duration = t_after[t_after.len() - 1] - t_after[0];
+    // Invariant: `check_series` gave t, s and u one length, and `reached` indexes t.
+    #[allow(clippy::indexing_slicing)]
+    let (t_after, s_after, u_after) = (&t[reached..], &s[reached..], &u[reached..]);
+    let sliding_band = s_after.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let duration = ends.t_last - reaching_time;
     // The switching term is sgn(S): count the sign changes of S (the control itself may keep
     // one sign when the equivalent control exceeds the switching amplitude).
     let mut changes = 0usize;
     let mut last_sign = 0.0;
-    for &v in &s[reached..] {
+    for &v in s_after {
         if v != 0.0 {
             let sign = v.signum();
             if last_sign != 0.0 && sign != last_sign {
@@ -149,7 +172,7 @@ pub fn sliding_metrics(
             (lo.min(v), hi.max(v))
         });
     Ok(SlidingMetrics {
-        reaching_time: Some(t[reached]),
+        reaching_time: Some(reaching_time),
         sliding_band: Some(sliding_band),
         switching_frequency,
         control_peak_to_peak: Some(high - low),
@@ -157,26 +180,27 @@ pub fn sliding_metrics(
     })
 }
 
-/// RMS over the samples of `u_k − mean(u over |t − t_k| ≤ window/2)`, by prefix sums.
+/// RMS over the samples of `u_k − mean(u over |t − t_k| ≤ window/2)`, by prefix sums: the
+/// window `[lo, hi)` only moves right, and each end carries the sum of u before it.
 fn high_frequency_rms(t: &[f64], u: &[f64], window: f64) -> f64 {
-    let mut prefix = Vec::with_capacity(u.len() + 1);
-    prefix.push(0.0);
-    for &v in u {
-        let last = prefix[prefix.len() - 1];
-        prefix.push(last + v);
-    }
     let half = window / 2.0;
+    let mut lows = t.iter().zip(u).peekable();
+    let mut highs = lows.clone();
     let (mut lo, mut hi) = (0usize, 0usize);
+    let (mut prefix_lo, mut prefix_hi) = (0.0, 0.0);
     let mut sum_sq = 0.0;
-    for k in 0..u.len() {
-        while t[lo] < t[k] - half {
+    for (&t_k, &u_k) in t.iter().zip(u) {
+        while let Some((_, &u_j)) = lows.next_if(|&(&t_j, _)| t_j < t_k - half) {
             lo += 1;
+            prefix_lo += u_j;
         }
-        while hi < u.len() && t[hi] <= t[k] + half {
+        while let Some((_, &u_j)) = highs.next_if(|&(&t_j, _)| t_j <= t_k + half) {
             hi += 1;
+            prefix_hi += u_j;
         }
-        let mean = (prefix[hi] - prefix[lo]) / (hi - lo) as f64;
-        sum_sq += (u[k] - mean).powi(2);
+        // lo ≤ k < hi: sample k lies in its own window.
+        let mean = (prefix_hi - prefix_lo) / (hi - lo) as f64;
+        sum_sq += (u_k - mean).powi(2);
     }
     (sum_sq / u.len() as f64).sqrt()
 }
@@ -186,19 +210,18 @@ fn high_frequency_rms(t: &[f64], u: &[f64], window: f64) -> f64 {
 /// # Errors
 /// As [`sliding_metrics`] for the series.
 pub fn tracking_metrics(t: &[f64], e: &[f64]) -> Result<TrackingMetrics, SimError> {
-    check_series(t, e)?;
-    let mut max_abs = 0.0_f64;
+    let ends = check_series(t, e)?;
+    let max_abs = e.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     let (mut sq, mut iae, mut itae) = (0.0, 0.0, 0.0);
-    for k in 0..t.len() {
-        max_abs = max_abs.max(e[k].abs());
-        if k > 0 {
-            let dt = t[k] - t[k - 1];
-            sq += 0.5 * dt * (e[k].powi(2) + e[k - 1].powi(2));
-            iae += 0.5 * dt * (e[k].abs() + e[k - 1].abs());
-            itae += 0.5 * dt * (t[k] * e[k].abs() + t[k - 1] * e[k - 1].abs());
-        }
+    let times = t.iter().zip(t.iter().skip(1));
+    let errors = e.iter().zip(e.iter().skip(1));
+    for ((&t_prev, &t_k), (&e_prev, &e_k)) in times.zip(errors) {
+        let dt = t_k - t_prev;
+        sq += 0.5 * dt * (e_k.powi(2) + e_prev.powi(2));
+        iae += 0.5 * dt * (e_k.abs() + e_prev.abs());
+        itae += 0.5 * dt * (t_k * e_k.abs() + t_prev * e_prev.abs());
     }
-    let span = t[t.len() - 1] - t[0];
+    let span = ends.t_last - ends.t_first;
     Ok(TrackingMetrics {
         max_abs,
         rms: (sq / span).sqrt(),
@@ -219,13 +242,13 @@ pub fn settling_time(
     final_value: f64,
     band: f64,
 ) -> Result<Option<f64>, SimError> {
-    check_series(t, y)?;
+    let ends = check_series(t, y)?;
     positive("band", band)?;
     let outside = |v: f64| (v - final_value).abs() > band;
     match y.iter().rposition(|&v| outside(v)) {
-        None => Ok(Some(t[0])),
-        Some(last) if last + 1 == y.len() => Ok(None),
-        Some(last) => Ok(Some(t[last + 1])),
+        None => Ok(Some(ends.t_first)),
+        // The sample after the last one outside; none when that is the last sample.
+        Some(last) => Ok(t.get(last + 1).copied()),
     }
 }
 
@@ -241,9 +264,9 @@ pub fn settling_time_relative(
     final_value: f64,
     fraction: f64,
 ) -> Result<Option<f64>, SimError> {
-    check_series(t, y)?;
+    let ends = check_series(t, y)?;
     positive("fraction", fraction)?;
-    let step = (final_value - y[0]).abs();
+    let step = (final_value - ends.first_value).abs();
     positive("step size |final − initial|", step)?;
     settling_time(t, y, final_value, fraction * step)
 }

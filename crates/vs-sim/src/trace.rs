@@ -61,8 +61,9 @@ impl Trace {
     pub fn column(&self, name: &str) -> Result<&[f64], SimError> {
         self.names
             .iter()
-            .position(|n| n == name)
-            .map(|i| self.columns[i].as_slice())
+            .zip(&self.columns)
+            .find(|(n, _)| *n == name)
+            .map(|(_, column)| column.as_slice())
             .ok_or_else(|| SimError::UnknownColumn {
                 name: name.to_owned(),
             })
@@ -76,11 +77,13 @@ impl Trace {
     pub fn write_csv(&self, out: &mut impl Write) -> Result<(), SimError> {
         writeln!(out, "{}", self.names.join(","))?;
         for row in 0..self.len() {
-            for (j, column) in self.columns.iter().enumerate() {
+            // Every column has `self.len()` values (`push_row` appends to all of them).
+            let values = self.columns.iter().filter_map(|column| column.get(row));
+            for (j, value) in values.enumerate() {
                 if j > 0 {
                     out.write_all(b",")?;
                 }
-                write!(out, "{}", column[row])?;
+                write!(out, "{value}")?;
             }
             out.write_all(b"\n")?;
         }

@@ -100,28 +100,30 @@ fn statistics_of(values: &mut [f64]) -> Option<Statistics> {
         (squares / (n_f - 1.0)).sqrt()
     });
     values.sort_by(f64::total_cmp);
+    let sorted = &*values;
     Some(Statistics {
         mean,
         std_dev,
-        min: values[0],
-        max: values[n - 1],
-        median: quantile_of_sorted(values, 0.5),
-        p05: quantile_of_sorted(values, 0.05),
-        p95: quantile_of_sorted(values, 0.95),
+        min: *sorted.first()?,
+        max: *sorted.last()?,
+        median: quantile_of_sorted(sorted, 0.5)?,
+        p05: quantile_of_sorted(sorted, 0.05)?,
+        p95: quantile_of_sorted(sorted, 0.95)?,
     })
 }
 
-/// `q(p)` of non-empty sorted values, `p ∈ [0, 1]` (checked by the callers).
-fn quantile_of_sorted(sorted: &[f64], p: f64) -> f64 {
-    let h = (sorted.len() - 1) as f64 * p;
+/// `q(p)` of sorted values, `p ∈ [0, 1]` (checked by the callers); `None` when there are
+/// none.
+fn quantile_of_sorted(sorted: &[f64], p: f64) -> Option<f64> {
+    let h = (sorted.len().checked_sub(1)?) as f64 * p;
     let j = h.floor();
     // 0 ≤ j ≤ n − 1 since 0 ≤ p ≤ 1, so the cast is in range.
     let lower_index = j as usize;
-    let below = sorted[lower_index];
-    match sorted.get(lower_index + 1) {
+    let (&below, higher) = sorted.get(lower_index..)?.split_first()?;
+    Some(match higher.first() {
         Some(&above) => below + (h - j) * (above - below),
         None => below,
-    }
+    })
 }
 
 /// The quantile `q(p)` of finite values by linear interpolation between order statistics
@@ -131,12 +133,13 @@ fn quantile_of_sorted(sorted: &[f64], p: f64) -> f64 {
 /// [`SimError::InvalidCount`] when `values` is empty; [`SimError::InvalidParameter`] when
 /// `p` is not in `[0, 1]`; [`SimError::NonFiniteValue`] when a value is NaN or infinite.
 pub fn quantile(values: &[f64], p: f64) -> Result<f64, SimError> {
+    let empty = || SimError::InvalidCount {
+        name: "values",
+        value: 0,
+        requirement: "at least 1",
+    };
     if values.is_empty() {
-        return Err(SimError::InvalidCount {
-            name: "values",
-            value: 0,
-            requirement: "at least 1",
-        });
+        return Err(empty());
     }
     if !(0.0..=1.0).contains(&p) {
         return Err(SimError::InvalidParameter {
@@ -150,7 +153,7 @@ pub fn quantile(values: &[f64], p: f64) -> Result<f64, SimError> {
     }
     let mut sorted = values.to_vec();
     sorted.sort_by(f64::total_cmp);
-    Ok(quantile_of_sorted(&sorted, p))
+    quantile_of_sorted(&sorted, p).ok_or_else(empty)
 }
 
 /// Counts of values in equal-width bins over `[min, max]` of the values.
@@ -200,7 +203,10 @@ impl Histogram {
             } else {
                 0
             };
-            counts[bin] += 1;
+            // `bin < bins = counts.len()`.
+            if let Some(count) = counts.get_mut(bin) {
+                *count += 1;
+            }
         }
         Ok(Self { min, max, counts })
     }
@@ -237,9 +243,11 @@ impl Histogram {
 
     /// The centre of each bin.
     pub fn centres(&self) -> Vec<f64> {
-        self.edges()
-            .windows(2)
-            .map(|w| 0.5 * (w[0] + w[1]))
+        let edges = self.edges();
+        edges
+            .iter()
+            .zip(edges.iter().skip(1))
+            .map(|(left, right)| 0.5 * (left + right))
             .collect()
     }
 }
