@@ -44,7 +44,7 @@ fn random_controllable(seed: u64, m: usize) -> (Mat<f64>, Mat<f64>, Vec<Complex6
 
 /// `Q [[A_c, A_12], [0, A_u]] Qᵀ`, `Q [B_c; 0]` with stable uncontrollable modes, which are
 /// returned.
-fn random_partially_controllable(
+pub(crate) fn random_partially_controllable(
     seed: u64,
     m: usize,
 ) -> (Mat<f64>, Mat<f64>, Vec<Complex64>, Vec<Complex64>) {
