@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod errors_inventory;
+mod numerical_limits;
 mod paper_a;
 mod placement_errors;
 mod placement_random;

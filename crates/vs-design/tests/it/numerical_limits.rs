@@ -1,0 +1,482 @@
+//! Numerical limits of pole placement and of the staircase rank decision, as stated in
+//! `docs/numerical-limits.md`: ill-conditioned pairs (controllability-matrix condition up to
+//! 1e36), near-repeated and repeated poles, and the default rank tolerance of the staircase.
+//!
+//! The reference for the closed-loop poles of a badly scaled pair is exact: the pairs below are
+//! diagonal similarities `(S A0 S⁻¹, S B0)` with S a diagonal of powers of two, so
+//! `S⁻¹ (A − B K) S` is formed without rounding and its eigenvalues (nalgebra) are those of the
+//! closed loop the gain actually gives, computed on a well-scaled matrix.
+
+use faer::{Mat, MatRef};
+use nalgebra::DMatrix;
+use vs_design::controllability::{RankOptions, controllability, kalman_decomposition};
+use vs_design::placement::{Placement, PlacementMethod, PlacementOptions, place_poles};
+use vs_design::{Complex64, DesignError};
+
+use crate::placement_random::random_partially_controllable;
+use crate::support::{closed_loop, independent_eigenvalues, relative_error};
+
+const METHODS: [PlacementMethod; 3] = [
+    PlacementMethod::Ackermann,
+    PlacementMethod::ControllerHessenberg,
+    PlacementMethod::Robust,
+];
+
+fn options(method: PlacementMethod) -> PlacementOptions {
+    PlacementOptions {
+        method,
+        ..PlacementOptions::default()
+    }
+}
+
+/// −1, −2, …, −n.
+fn ladder(n: usize) -> Vec<Complex64> {
+    (1..=n).map(|k| Complex64::new(-(k as f64), 0.0)).collect()
+}
+
+/// The chain of integrators `ẋ_i = ε x_{i+1}`, `ẋ_n = u`: 𝒞 = [e_n, ε e_{n−1}, …, εⁿ⁻¹ e_1],
+/// so `cond 𝒞 = ε^{−(n−1)}` exactly (for ε ≤ 1). With `ε = 2^{−k}` it is the diagonal
+/// similarity `S J S⁻¹`, `S = diag(ε^{i})`, of the unit chain J.
+fn chain(n: usize, k: i32) -> (Mat<f64>, Mat<f64>, Vec<f64>) {
+    let eps = 2f64.powi(-k);
+    let a = Mat::from_fn(n, n, |i, j| if j == i + 1 { eps } else { 0.0 });
+    let b = Mat::from_fn(n, 1, |i, _| if i + 1 == n { 1.0 } else { 0.0 });
+    // S⁻¹ A S = J with S = diag(ε^{−i}).
+    let scales = (0..n).map(|i| eps.powi(-(i as i32))).collect();
+    (a, b, scales)
+}
+
+/// A well-conditioned base pair (a companion matrix; inputs on the last `m` states) scaled by
+/// `S = diag(1, s, s², …)`, `s = 2^{3k}`: the states span 3k(n−1) binary orders of magnitude.
+fn widely_scaled(n: usize, m: usize, k: i32) -> (Mat<f64>, Mat<f64>, Vec<f64>) {
+    let a0 = Mat::from_fn(n, n, |i, j| {
+        if j == i + 1 {
+            1.0
+        } else if i + 1 == n {
+            -((j + 1) as f64) / n as f64
+        } else {
+            0.0
+        }
+    });
+    let b0 = Mat::from_fn(n, m, |i, j| if i + 1 + j == n { 1.0 } else { 0.0 });
+    let s: Vec<f64> = (0..n).map(|i| 2f64.powi(3 * k * i as i32)).collect();
+    let a = Mat::from_fn(n, n, |i, j| s[i] * a0[(i, j)] / s[j]);
+    let b = Mat::from_fn(n, m, |i, j| s[i] * b0[(i, j)]);
+    (a, b, s)
+}
+
+/// Eigenvalues of `S⁻¹ (A − B K) S` (S = diag(scales), powers of two: no rounding in the
+/// scaling), by nalgebra.
+fn balanced_closed_loop_eigenvalues(
+    a: &Mat<f64>,
+    b: &Mat<f64>,
+    k: MatRef<'_, f64>,
+    scales: &[f64],
+) -> Vec<Complex64> {
+    let cl = closed_loop(a.as_ref(), b.as_ref(), k);
+    let n = a.nrows();
+    let balanced = Mat::from_fn(n, n, |i, j| cl[(i, j)] * scales[j] / scales[i]);
+    independent_eigenvalues(balanced.as_ref())
+}
+
+/// 2-norm condition number of the controllability matrix, by nalgebra's SVD.
+fn controllability_condition(a: &Mat<f64>, b: &Mat<f64>) -> f64 {
+    let (n, m) = (a.nrows(), b.ncols());
+    let an = DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
+    let mut block = DMatrix::from_fn(n, m, |i, j| b[(i, j)]);
+    let mut c = DMatrix::zeros(n, n * m);
+    for k in 0..n {
+        c.view_mut((0, k * m), (n, m)).copy_from(&block);
+        block = &an * &block;
+    }
+    let s = c.singular_values();
+    s.max() / s.min()
+}
+
+/// What one placement request gave.
+#[derive(Debug)]
+enum Outcome {
+    /// Placed; the true relative pole error and the reported accuracy.
+    Placed { error: f64, accuracy: f64 },
+    /// `IllConditioned` on the controllability matrix (Ackermann's own rule).
+    RefusedControllability,
+    /// `IllConditioned` on an eigenvector matrix.
+    RefusedEigenvectors,
+    /// `PlacementInaccurate`.
+    RefusedInaccurate,
+}
+
+/// Runs a placement and classifies it; any other error fails the test. The true error of a
+/// placed gain comes from `reference`.
+fn classify(
+    result: Result<Placement, DesignError>,
+    reference: impl Fn(&Placement) -> Vec<Complex64>,
+    poles: &[Complex64],
+) -> Outcome {
+    match result {
+        Ok(p) => Outcome::Placed {
+            error: relative_error(&reference(&p), poles),
+            accuracy: p.accuracy(),
+        },
+        Err(DesignError::IllConditioned {
+            what,
+            condition,
+            limit,
+        }) => {
+            assert!(condition > limit, "{what}: {condition} ≤ {limit}");
+            if what == "controllability matrix" {
+                Outcome::RefusedControllability
+            } else {
+                Outcome::RefusedEigenvectors
+            }
+        }
+        Err(DesignError::PlacementInaccurate {
+            accuracy,
+            tolerance,
+            ..
+        }) => {
+            assert!(accuracy > tolerance);
+            Outcome::RefusedInaccurate
+        }
+        Err(e) => panic!("unexpected error {e}"),
+    }
+}
+
+/// The guarantee on a returned gain: its true pole error is within the tolerance (1e-6), and
+/// the reported accuracy is not optimistic by more than a factor 4 (measured: at most 1.6,
+/// the reported figure being itself computed from eigenvalues with rounding of that size).
+fn check_placed(outcome: &Outcome, what: &str) {
+    if let Outcome::Placed { error, accuracy } = *outcome {
+        assert!(error <= 1e-6, "{what}: true error {error:e}");
+        assert!(
+            error <= 4.0 * accuracy + 1e-13,
+            "{what}: true error {error:e}, reported {accuracy:e}"
+        );
+    }
+}
+
+/// Chains of integrators, n = 3…6, ε = 2⁻¹ … 2⁻²⁴ (cond 𝒞 from 8 to 1.3e36). Prints the table
+/// of outcomes (`-- --nocapture`).
+#[test]
+fn chains_of_integrators_are_placed_accurately_or_refused() {
+    // Per n: every method places for k ≤ all_placed, every method refuses for k ≥ all_refused
+    // (measured; the onset lies in between and differs by method).
+    let limits = [(3, 10, 15), (4, 6, 9), (5, 3, 5), (6, 1, 3)];
+    for (n, all_placed, all_refused) in limits {
+        let poles = ladder(n);
+        for k in 1..=24 {
+            let (a, b, scales) = chain(n, k);
+            let condition = 2f64.powi(k * (n as i32 - 1));
+            let mut row = format!("n = {n}, cond 𝒞 = {condition:.1e}:");
+            for method in METHODS {
+                let outcome = classify(
+                    place_poles(a.as_ref(), b.as_ref(), &poles, &options(method)),
+                    |p| balanced_closed_loop_eigenvalues(&a, &b, p.gain(), &scales),
+                    &poles,
+                );
+                row += &format!(" {method:?} {outcome:?};");
+                let what = format!("n = {n}, k = {k}, {method:?}");
+                check_placed(&outcome, &what);
+                // Ackermann refuses on cond 𝒞 exactly above 1e12 (2^{k(n−1)} is never within
+                // rounding of 1e12), and only there.
+                if method == PlacementMethod::Ackermann {
+                    assert_eq!(
+                        matches!(outcome, Outcome::RefusedControllability),
+                        condition > 1e12,
+                        "{what}"
+                    );
+                }
+                if k <= all_placed {
+                    assert!(matches!(outcome, Outcome::Placed { .. }), "{what}");
+                }
+                if k >= all_refused {
+                    assert!(!matches!(outcome, Outcome::Placed { .. }), "{what}");
+                }
+            }
+            println!("{row}");
+        }
+    }
+}
+
+/// For the chain the single-input gains are exact to rounding (the balanced closed loop hits
+/// the poles to ~1e-15) while the reported accuracy, computed from the unbalanced closed loop,
+/// grows to ~1e-6: the accuracy check, not the gain, is what fails first.
+#[test]
+fn single_input_gains_on_the_chain_are_better_than_reported() {
+    let poles = ladder(3);
+    let mut worst_ratio = f64::INFINITY;
+    for k in 6..=11 {
+        let (a, b, scales) = chain(3, k);
+        for method in [
+            PlacementMethod::Ackermann,
+            PlacementMethod::ControllerHessenberg,
+        ] {
+            let p = place_poles(a.as_ref(), b.as_ref(), &poles, &options(method)).unwrap();
+            let error = relative_error(
+                &balanced_closed_loop_eigenvalues(&a, &b, p.gain(), &scales),
+                &poles,
+            );
+            assert!(error < 1e-14, "k = {k}, {method:?}: {error:e}");
+            worst_ratio = worst_ratio.min(p.accuracy() / error.max(f64::EPSILON));
+        }
+    }
+    // At k = 11 (cond 𝒞 = 4.2e6) the reported accuracy is 6e-7 against a true 2e-15.
+    assert!(worst_ratio > 10.0, "{worst_ratio}");
+}
+
+/// Hilbert state matrices (b = ones), n = 2…8: cond 𝒞 from 7 to beyond 1e16.
+#[test]
+fn hilbert_state_matrices_are_placed_accurately_or_refused() {
+    for n in 2..=8usize {
+        let a = Mat::from_fn(n, n, |i, j| 1.0 / (i + j + 1) as f64);
+        let b = Mat::from_fn(n, 1, |_, _| 1.0);
+        let condition = controllability_condition(&a, &b);
+        let poles = ladder(n);
+        let mut row = format!("Hilbert n = {n}, cond 𝒞 = {condition:.1e}:");
+        for method in METHODS {
+            let outcome = classify(
+                place_poles(a.as_ref(), b.as_ref(), &poles, &options(method)),
+                |p| independent_eigenvalues(closed_loop(a.as_ref(), b.as_ref(), p.gain()).as_ref()),
+                &poles,
+            );
+            row += &format!(" {method:?} {outcome:?};");
+            let what = format!("Hilbert n = {n}, {method:?}");
+            check_placed(&outcome, &what);
+            if method == PlacementMethod::Ackermann {
+                // cond 𝒞 is 6e9 at n = 5 and 1.4e15 at n = 6: far from the limit either way.
+                assert_eq!(
+                    matches!(outcome, Outcome::RefusedControllability),
+                    condition > 1e12,
+                    "{what}"
+                );
+            }
+            // Measured: placed up to n = 3 (cond 4.6e2), refused from n = 4 (cond 4.2e5).
+            assert_eq!(matches!(outcome, Outcome::Placed { .. }), n <= 3, "{what}");
+        }
+        println!("{row}");
+    }
+}
+
+/// Widely scaled states, one and two inputs, scale ratio s = 2^{3k} between neighbouring
+/// states. Up to s = 2⁶ (both m) the gain is placed; from s = 2^{12} the staircase sees the
+/// coupling 1/s as zero against 10 n² ε ‖[A B]‖ (‖A‖ ~ s³) and splits off an uncontrollable
+/// mode at 0, which is refused as unstabilisable.
+#[test]
+fn widely_scaled_states_are_placed_refused_or_split_off() {
+    let n = 4;
+    let poles = ladder(n);
+    for m in [1usize, 2] {
+        for k in 0..=9 {
+            let (a, b, scales) = widely_scaled(n, m, k);
+            let result = place_poles(
+                a.as_ref(),
+                b.as_ref(),
+                &poles,
+                &options(PlacementMethod::Robust),
+            );
+            let what = format!("m = {m}, s = 2^{}", 3 * k);
+            if let Err(DesignError::Unstabilisable { mode }) = result {
+                assert!(mode.norm() < 1e-9, "{what}: {mode}");
+                assert!(k >= 4, "{what}: split off too early");
+                let report =
+                    controllability(a.as_ref(), b.as_ref(), &RankOptions::default()).unwrap();
+                assert!(report.rank < n, "{what}");
+                println!("{what}: split off, staircase rank {}", report.rank);
+                continue;
+            }
+            let outcome = classify(
+                result,
+                |p| balanced_closed_loop_eigenvalues(&a, &b, p.gain(), &scales),
+                &poles,
+            );
+            println!("{what}: {outcome:?}");
+            check_placed(&outcome, &what);
+            if k <= 2 {
+                assert!(matches!(outcome, Outcome::Placed { .. }), "{what}");
+            }
+            assert!(k < 5, "{what}: the staircase no longer splits");
+        }
+    }
+}
+
+/// A lightly damped 4-state pair with its input(s) on states 2 (and 4).
+fn oscillators(m: usize) -> (Mat<f64>, Mat<f64>) {
+    let a = vs_design::dense::from_rows(
+        "A",
+        &[
+            &[0.0, 1.0, 0.0, 0.0],
+            &[-2.0, -0.5, 1.0, 0.0],
+            &[0.0, 0.0, 0.0, 1.0],
+            &[1.0, 0.0, -3.0, -0.2],
+        ],
+    )
+    .unwrap();
+    let b = Mat::from_fn(4, m, |i, j| {
+        if (j == 0 && i == 1) || (j == 1 && i == 3) {
+            1.0
+        } else {
+            0.0
+        }
+    });
+    (a, b)
+}
+
+/// `copies` poles −2, −2 − δ, −2 − 2δ, …, the rest −6, −7, ….
+fn cluster(copies: usize, delta: f64) -> Vec<Complex64> {
+    let mut poles: Vec<Complex64> = (0..copies)
+        .map(|c| Complex64::new(-2.0 - c as f64 * delta, 0.0))
+        .collect();
+    while poles.len() < 4 {
+        poles.push(Complex64::new(-4.0 - poles.len() as f64, 0.0));
+    }
+    poles
+}
+
+/// Places with the robust method and returns the placement, its independent pole error and
+/// the first-order bound `4 n ε κ(V) ‖A − B K‖_F` (a backward error of the eigenvalue solver,
+/// n ε ‖A − B K‖, amplified by the eigenvector condition κ(V), Bauer–Fike).
+fn place_cluster(
+    m: usize,
+    copies: usize,
+    delta: f64,
+) -> Result<(Placement, f64, f64), DesignError> {
+    let (a, b) = oscillators(m);
+    let poles = cluster(copies, delta);
+    let p = place_poles(
+        a.as_ref(),
+        b.as_ref(),
+        &poles,
+        &options(PlacementMethod::Robust),
+    )?;
+    let cl = closed_loop(a.as_ref(), b.as_ref(), p.gain());
+    let error = relative_error(&independent_eigenvalues(cl.as_ref()), &poles);
+    let bound = 4.0 * 4.0 * f64::EPSILON * p.eigenvector_condition() * cl.norm_l2();
+    Ok((p, error, bound))
+}
+
+#[test]
+fn near_repeated_poles_lose_accuracy_as_the_inverse_separation() {
+    // One input: a pair δ apart makes the closed loop nearly defective, κ(V) ∝ 1/δ.
+    let mut conditions = Vec::new();
+    for delta in [1e-3, 1e-6] {
+        let (p, error, bound) = place_cluster(1, 2, delta).unwrap();
+        println!(
+            "m = 1, pair δ = {delta:e}: error {error:.1e}, κ(V) {:.1e}, bound {bound:.1e}",
+            p.eigenvector_condition()
+        );
+        assert!(
+            error <= bound && error <= 1e-6,
+            "δ = {delta}: {error:e} > {bound:e}"
+        );
+        conditions.push(p.eigenvector_condition());
+    }
+    let growth = conditions[1] / conditions[0];
+    assert!(
+        (1e2..=1e4).contains(&growth),
+        "κ(V) grew by {growth:e} for δ 1e-3 → 1e-6"
+    );
+    // A triple cluster with one input: κ(V) ∝ 1/δ²; placed at δ = 1e-3, refused at 1e-6.
+    let (p, error, bound) = place_cluster(1, 3, 1e-3).unwrap();
+    assert!(error <= bound && p.eigenvector_condition() > 1e7);
+    assert!(matches!(
+        place_cluster(1, 3, 1e-6),
+        Err(DesignError::IllConditioned { .. } | DesignError::PlacementInaccurate { .. })
+    ));
+    // Poles closer than MULTIPLICITY_TOLERANCE (1e-8 relative) count as repeated.
+    assert!(matches!(
+        place_cluster(1, 2, 1e-9),
+        Err(DesignError::PoleMultiplicity {
+            multiplicity: 2,
+            rank_b: 1,
+            ..
+        })
+    ));
+}
+
+#[test]
+fn repeated_poles_up_to_rank_b_are_exact_and_beyond_are_refused() {
+    // Two inputs: a pole pair at any separation, including exactly repeated, gets two
+    // independent eigenvectors (κ(V) ≈ 6 measured) and is met to rounding.
+    for delta in [1e-3, 1e-6, 1e-9, 0.0] {
+        let (p, error, _) = place_cluster(2, 2, delta).unwrap();
+        assert!(p.eigenvector_condition() < 100.0, "δ = {delta}");
+        assert!(error < 1e-12, "δ = {delta}: {error:e}");
+    }
+    // Three copies with two inputs behave like a pair with one input.
+    for delta in [1e-3, 1e-6] {
+        let (_, error, bound) = place_cluster(2, 3, delta).unwrap();
+        assert!(error <= bound && error <= 1e-6, "δ = {delta}: {error:e}");
+    }
+    for delta in [1e-9, 0.0] {
+        assert!(matches!(
+            place_cluster(2, 3, delta),
+            Err(DesignError::PoleMultiplicity {
+                multiplicity: 3,
+                rank_b: 2,
+                ..
+            })
+        ));
+    }
+    assert!(matches!(
+        place_cluster(1, 2, 0.0),
+        Err(DesignError::PoleMultiplicity {
+            multiplicity: 2,
+            rank_b: 1,
+            ..
+        })
+    ));
+}
+
+/// The staircase's default rank tolerance `10 n² ε ‖[A B]‖_F` against hidden uncontrollable
+/// modes (`Q [[A_c, A_12], [0, A_u]] Qᵀ` formed in floating point, the property-test
+/// generator). Pins the present behaviour: on 300 seeded single-input cases the default misses
+/// the hidden modes in some (the rounding of the similarity, ~1e-15 relative, comes out of the
+/// staircase amplified to up to ~5e-11 relative), while the PBH test of the same report, with
+/// the same tolerance, flags exactly the hidden modes, and a relative tolerance of 1e-9 gives
+/// the right split. A better default would turn the miss count to zero here.
+#[test]
+fn default_staircase_tolerance_misses_hidden_modes_that_pbh_finds() {
+    let mut misses = 0;
+    let (mut worst_hidden, mut best_controllable) = (0.0_f64, f64::INFINITY);
+    for seed in 0..300u64 {
+        let (a, b, _, modes) = random_partially_controllable(seed, 1);
+        let n = a.nrows();
+        let n_c = n - modes.len();
+        let scale = a.norm_l2().hypot(b.norm_l2());
+        let report = controllability(a.as_ref(), b.as_ref(), &RankOptions::default()).unwrap();
+        for test in &report.pbh {
+            let hidden = modes.iter().any(|m| (m - test.eigenvalue).norm() < 1e-6);
+            let relative = test.smallest_singular_value / scale;
+            if hidden {
+                worst_hidden = worst_hidden.max(relative);
+            } else {
+                best_controllable = best_controllable.min(relative);
+            }
+        }
+        if report.rank != n_c {
+            misses += 1;
+            assert!(
+                report.rank > n_c,
+                "seed {seed}: a controllable mode was lost"
+            );
+            let flagged = report.pbh.iter().filter(|t| !t.controllable).count();
+            assert_eq!(flagged, modes.len(), "seed {seed}");
+            let loose = kalman_decomposition(
+                a.as_ref(),
+                b.as_ref(),
+                &RankOptions {
+                    relative_tolerance: Some(1e-9),
+                },
+            )
+            .unwrap();
+            assert_eq!(loose.n_controllable(), n_c, "seed {seed}");
+        }
+    }
+    println!(
+        "default staircase tolerance: {misses} of 300 missed; PBH σ_min/‖[A B]‖: hidden ≤ \
+         {worst_hidden:.1e}, controllable ≥ {best_controllable:.1e}"
+    );
+    // Measured on this machine: 22 misses (7 %); hidden ≤ 4.5e-15, controllable ≥ 2.1e-5.
+    assert!((1..=30).contains(&misses), "{misses}");
+    assert!(worst_hidden < 1e-12 && best_controllable > 1e-7);
+}
