@@ -16,7 +16,7 @@ use vs_plant::nonlinear::{
 
 const SAMPLES: usize = 1 << 14;
 
-fn config() -> FourierConfig {
+pub(crate) fn config() -> FourierConfig {
     FourierConfig {
         samples_per_period: SAMPLES,
         transient_periods: 1,
@@ -32,7 +32,7 @@ fn config() -> FourierConfig {
 /// the `kinks` sample intervals holding a jump J ≤ s M of `g'` adds at most `J h²/8`. Both
 /// b1 and a1 carry this error over π, hence `√2/(π M)` on the complex gain. A factor 2
 /// covers the neglected `O(h³)` terms.
-fn trapezoid_bound(u_max: f64, slope: f64, amplitude: f64, kinks: f64) -> f64 {
+pub(crate) fn trapezoid_bound(u_max: f64, slope: f64, amplitude: f64, kinks: f64) -> f64 {
     let h = 2.0 * PI / SAMPLES as f64;
     let smooth = 2.0 * PI * h * h / 12.0 * (u_max + 3.0 * slope * amplitude);
     let kinked = kinks * slope * amplitude * h * h / 8.0;
