@@ -12,4 +12,5 @@ mod errors_inventory;
 mod gear;
 mod hysteresis;
 mod integrate;
+mod numerical_limits;
 mod paper_a;
