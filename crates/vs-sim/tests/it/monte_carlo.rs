@@ -1,4 +1,4 @@
-//! Monte Carlo campaigns: determinism across thread counts, the uniform sampler's
+//! Monte Carlo campaigns: determinism across thread counts (1, 2 and 4), the uniform sampler's
 //! distribution, summary statistics against hand-computed and numpy values, failure
 //! accounting, and every campaign error.
 
@@ -83,11 +83,10 @@ fn summary_bits(s: &Summary) -> Vec<u64> {
 }
 
 #[test]
-fn one_and_two_threads_give_bit_identical_campaigns() {
+fn one_two_and_four_threads_give_bit_identical_campaigns() {
     let runs = 64;
     let serial = feedback_campaign(1, runs);
-    let parallel = feedback_campaign(2, runs);
-    assert_eq!((serial.threads(), parallel.threads()), (1, 2));
+    assert_eq!(serial.threads(), 1);
     assert_eq!(serial.failure_count(), 0);
 
     let bits = |c: &Campaign<Vec<f64>, RunResult>| -> Vec<u64> {
@@ -105,28 +104,32 @@ fn one_and_two_threads_give_bit_identical_campaigns() {
             .map(f64::to_bits)
             .collect()
     };
-    assert_eq!(bits(&serial), bits(&parallel));
-
-    // Results come back in run order.
-    for (i, r) in parallel.successes() {
-        assert_eq!(r.run, i);
-    }
-
     let metrics: [fn(&RunResult) -> Option<f64>; 2] =
         [|r| Some(r.final_state[0]), |r| r.reaching_time];
-    for metric in metrics {
-        let (a, b) = (
-            serial.summarize(metric).unwrap(),
-            parallel.summarize(metric).unwrap(),
-        );
-        assert_eq!(summary_bits(&a), summary_bits(&b));
-        assert_eq!(a.count + a.missing + a.failed, runs);
-        let (ha, hb) = (
-            serial.histogram(metric, 8).unwrap(),
-            parallel.histogram(metric, 8).unwrap(),
-        );
-        assert_eq!(ha, hb);
-        assert_eq!(ha.counts().iter().sum::<usize>(), a.count);
+    for threads in [2, 4] {
+        let parallel = feedback_campaign(threads, runs);
+        assert_eq!(parallel.threads(), threads);
+        assert_eq!(bits(&serial), bits(&parallel), "{threads} threads");
+
+        // Results come back in run order.
+        for (i, r) in parallel.successes() {
+            assert_eq!(r.run, i);
+        }
+
+        for metric in metrics {
+            let (a, b) = (
+                serial.summarize(metric).unwrap(),
+                parallel.summarize(metric).unwrap(),
+            );
+            assert_eq!(summary_bits(&a), summary_bits(&b), "{threads} threads");
+            assert_eq!(a.count + a.missing + a.failed, runs);
+            let (ha, hb) = (
+                serial.histogram(metric, 8).unwrap(),
+                parallel.histogram(metric, 8).unwrap(),
+            );
+            assert_eq!(ha, hb, "{threads} threads");
+            assert_eq!(ha.counts().iter().sum::<usize>(), a.count);
+        }
     }
 }
 
