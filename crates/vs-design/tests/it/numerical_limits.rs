@@ -222,6 +222,31 @@ fn single_input_gains_on_the_chain_are_better_than_reported() {
     }
     // At k = 11 (cond 𝒞 = 4.2e6) the reported accuracy is 6e-7 against a true 2e-15.
     assert!(worst_ratio > 10.0, "{worst_ratio}");
+    // The requests the default refuses as inaccurate (cond 𝒞 from 6.7e7 to 1.7e10), placed
+    // with the accuracy check switched off: the gains are right all the same.
+    let relaxed = PlacementOptions {
+        tolerance: 1e300,
+        ..options(PlacementMethod::Ackermann)
+    };
+    for k in 13..=17 {
+        let (a, b, scales) = chain(3, k);
+        assert!(matches!(
+            place_poles(
+                a.as_ref(),
+                b.as_ref(),
+                &poles,
+                &options(PlacementMethod::Ackermann)
+            ),
+            Err(DesignError::PlacementInaccurate { .. })
+        ));
+        let p = place_poles(a.as_ref(), b.as_ref(), &poles, &relaxed).unwrap();
+        let error = relative_error(
+            &balanced_closed_loop_eigenvalues(&a, &b, p.gain(), &scales),
+            &poles,
+        );
+        println!("k = {k}: reported {:.1e}, true {error:.1e}", p.accuracy());
+        assert!(error < 1e-13, "k = {k}: {error:e}");
+    }
 }
 
 /// Hilbert state matrices (b = ones), n = 2…8: cond 𝒞 from 7 to beyond 1e16.
