@@ -19,8 +19,16 @@ use crate::dense::{
 /// Options for the rank decisions.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RankOptions {
-    /// Relative tolerance: a singular value below `relative_tolerance · ‖[A B]‖_F` counts as zero.
-    /// Default: `n² · ε · 10`, set when `None`.
+    /// Relative tolerance: a singular value of a staircase block at most
+    /// `relative_tolerance · ‖[A B]‖_F` counts as zero.
+    /// Default: `n² · ε · 10`, set when `None` (ten times SLICOT `AB01ND`'s default).
+    ///
+    /// The staircase amplifies the rounding already in computed data (e.g. a pair formed by a
+    /// floating-point similarity) by the conditioning of its Krylov basis: hidden
+    /// uncontrollable modes then show "zeros" of up to ~5e-11 relative, above the default,
+    /// while exact data can have genuine couplings below that. No fixed default separates the
+    /// two; for computed data, pass the data's relative accuracy here and compare with the PBH
+    /// figures of [`controllability`]. See `docs/numerical-limits.md`, section 6.
     pub relative_tolerance: Option<f64>,
 }
 
