@@ -402,6 +402,10 @@ fn near_repeated_poles_lose_accuracy_as_the_inverse_separation() {
     );
     // A triple cluster with one input: κ(V) ∝ 1/δ²; placed at δ = 1e-3, refused at 1e-6.
     let (p, error, bound) = place_cluster(1, 3, 1e-3).unwrap();
+    println!(
+        "m = 1, triple δ = 1e-3: error {error:.1e}, κ(V) {:.1e}, bound {bound:.1e}",
+        p.eigenvector_condition()
+    );
     assert!(error <= bound && p.eigenvector_condition() > 1e7);
     assert!(matches!(
         place_cluster(1, 3, 1e-6),
@@ -416,6 +420,16 @@ fn near_repeated_poles_lose_accuracy_as_the_inverse_separation() {
             ..
         })
     ));
+    // The count is per pole, not transitive: −2, −2 − 2e-8, −2 − 4e-8 is "2 copies" (each
+    // pole has one neighbour within 1e-8 · |λ|), though all three lie within 4e-8.
+    assert!(matches!(
+        place_cluster(1, 3, 2e-8),
+        Err(DesignError::PoleMultiplicity {
+            multiplicity: 2,
+            rank_b: 1,
+            ..
+        })
+    ));
 }
 
 #[test]
@@ -424,12 +438,20 @@ fn repeated_poles_up_to_rank_b_are_exact_and_beyond_are_refused() {
     // independent eigenvectors (κ(V) ≈ 6 measured) and is met to rounding.
     for delta in [1e-3, 1e-6, 1e-9, 0.0] {
         let (p, error, _) = place_cluster(2, 2, delta).unwrap();
+        println!(
+            "m = 2, pair δ = {delta:e}: error {error:.1e}, κ(V) {:.1e}",
+            p.eigenvector_condition()
+        );
         assert!(p.eigenvector_condition() < 100.0, "δ = {delta}");
         assert!(error < 1e-12, "δ = {delta}: {error:e}");
     }
     // Three copies with two inputs behave like a pair with one input.
     for delta in [1e-3, 1e-6] {
-        let (_, error, bound) = place_cluster(2, 3, delta).unwrap();
+        let (p, error, bound) = place_cluster(2, 3, delta).unwrap();
+        println!(
+            "m = 2, triple δ = {delta:e}: error {error:.1e}, κ(V) {:.1e}, bound {bound:.1e}",
+            p.eigenvector_condition()
+        );
         assert!(error <= bound && error <= 1e-6, "δ = {delta}: {error:e}");
     }
     for delta in [1e-9, 0.0] {
