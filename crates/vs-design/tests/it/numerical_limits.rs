@@ -143,8 +143,8 @@ fn classify(
 }
 
 /// The guarantee on a returned gain: its true pole error is within the tolerance (1e-6), and
-/// the reported accuracy is not optimistic by more than a factor 4 (measured: at most 1.6,
-/// the reported figure being itself computed from eigenvalues with rounding of that size).
+/// the reported accuracy is not optimistic by more than a factor 4 (measured: at most 1.9, at
+/// rounding-level accuracies, the reported figure being itself computed from eigenvalues).
 fn check_placed(outcome: &Outcome, what: &str) {
     if let Outcome::Placed { error, accuracy } = *outcome {
         assert!(error <= 1e-6, "{what}: true error {error:e}");
