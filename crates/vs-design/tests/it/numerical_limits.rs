@@ -161,7 +161,7 @@ fn check_placed(outcome: &Outcome, what: &str) {
 fn chains_of_integrators_are_placed_accurately_or_refused() {
     // Per n: every method places for k ≤ all_placed, every method refuses for k ≥ all_refused
     // (measured; the onset lies in between and differs by method).
-    let limits = [(3, 10, 15), (4, 6, 9), (5, 3, 5), (6, 1, 3)];
+    let limits = [(3, 10, 15), (4, 7, 9), (5, 4, 5), (6, 2, 3)];
     for (n, all_placed, all_refused) in limits {
         let poles = ladder(n);
         for k in 1..=24 {
