@@ -32,7 +32,7 @@ fn in_phase_series(x: f64) -> (f64, f64) {
 fn tiny_widths_follow_the_small_gap_expansion() {
     // M = 1 and D = r exactly; the slope m = 2 scales N.
     let m = 2.0;
-    for k in [12, 9, 6, 4, 3, 2, 1] {
+    for k in [15, 12, 9, 6, 4, 3, 2, 1] {
         let r = 10f64.powi(-k);
         let n = backlash_describing_function(r, m, 1.0).unwrap() / m;
         // Quadrature: −(4/π) r (1 − r), to rounding.
@@ -44,7 +44,7 @@ fn tiny_widths_follow_the_small_gap_expansion() {
         // In phase: p is evaluated as (2 asin √(1 − r) + …)/π, and asin is ill-conditioned
         // next to 1: a rounding of ε in √(1 − r) becomes (2/π) ε / √r in p. That, not the
         // ideal few ε, is the accuracy of p at small r (2.8e-11 measured at r = 1e-12, where
-        // 1 − p itself is 1.7e-18); the bound below allows 2 ε/√r + 8 ε.
+        // 1 − p itself is 1.7e-18; 1.1e-9 at r = 1e-15); the bound below allows 2 ε/√r + 8 ε.
         let rounding = 2.0 * f64::EPSILON / r.sqrt() + 8.0 * f64::EPSILON;
         let (series, rest) = in_phase_series(r);
         let error = (1.0 - n.re - series).abs();
