@@ -19,7 +19,9 @@
 //! continuous there and `N(D) = 0`. For `D = 0`, `N = m`.
 //!
 //! Near `M → D⁺` the sum `π/2 + asin x` is evaluated as `2 asin √(1 − r)` to avoid the
-//! cancellation of `asin x → −π/2`.
+//! cancellation of `asin x → −π/2`; for `r < 1/2` the in-phase part is formed as
+//! `1 − (2/π) [asin √r − x √(r (1 − r))]`, so that a small gap keeps its full accuracy
+//! (asin next to 1 would turn a rounding of ε into ε/√r).
 
 use core::f64::consts::PI;
 
@@ -60,7 +62,14 @@ pub(crate) fn normalised(r: f64) -> Complex64 {
     let s = 1.0 - r;
     let x = 1.0 - 2.0 * r;
     // π/2 + asin x = acos(−x) = 2 asin √s, and √(1 − x²) = 2 √(r s).
-    let in_phase = (2.0 * s.sqrt().asin() + x * 2.0 * (r * s).sqrt()) / PI;
+    let root_rs = (r * s).sqrt();
+    let in_phase = if r < 0.5 {
+        // asin √s = π/2 − asin √r: the departure from 1 is formed directly, since asin is
+        // ill-conditioned next to 1 and 2 asin √s would carry an error of ε/√r.
+        1.0 - 2.0 * (r.sqrt().asin() - x * root_rs) / PI
+    } else {
+        (2.0 * s.sqrt().asin() + 2.0 * x * root_rs) / PI
+    };
     let quadrature = -4.0 / PI * r * s;
     Complex64::new(in_phase, quadrature)
 }

@@ -41,11 +41,10 @@ fn tiny_widths_follow_the_small_gap_expansion() {
             (n.im - q).abs() <= 4.0 * f64::EPSILON * q.abs(),
             "r = {r:e}"
         );
-        // In phase: p is evaluated as (2 asin √(1 − r) + …)/π, and asin is ill-conditioned
-        // next to 1: a rounding of ε in √(1 − r) becomes (2/π) ε / √r in p. That, not the
-        // ideal few ε, is the accuracy of p at small r (2.8e-11 measured at r = 1e-12, where
-        // 1 − p itself is 1.7e-18; 1.1e-9 at r = 1e-15); the bound below allows 2 ε/√r + 8 ε.
-        let rounding = 2.0 * f64::EPSILON / r.sqrt() + 8.0 * f64::EPSILON;
+        // In phase: for r < 1/2, p is formed as 1 − (2/π)[asin √r − (1 − 2r) √(r(1 − r))], so
+        // its absolute error is a few ε whatever r (evaluating 2 asin √(1 − r) instead, asin
+        // next to 1 turned a rounding of ε into (2/π) ε/√r: 1.1e-9 at r = 1e-15).
+        let rounding = 4.0 * f64::EPSILON;
         let (series, rest) = in_phase_series(r);
         let error = (1.0 - n.re - series).abs();
         println!("r = {r:e}: |1 − p − series| = {error:.2e}, series {series:.2e}");
