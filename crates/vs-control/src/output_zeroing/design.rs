@@ -232,13 +232,14 @@ impl OutputZeroingDesign {
     pub fn forced_bound(&self) -> Vec<f64> {
         let g_y = &self.influence.output_from_sensor;
         let g_u = &self.influence.output_from_actuator;
-        let m = self.sensor_bound.len();
-        (0..m)
+        // One sensor bound and one actuator width per output (`design_output_zeroing`).
+        let channels = self.sensor_bound.iter().zip(&self.actuator_width);
+        (0..self.sensor_bound.len())
             .map(|i| {
-                let s: f64 = (0..m)
-                    .map(|j| {
-                        g_y[(i, j)] * self.sensor_bound[j] + g_u[(i, j)] * self.actuator_width[j]
-                    })
+                let s: f64 = channels
+                    .clone()
+                    .enumerate()
+                    .map(|(j, (&bound, &width))| g_y[(i, j)] * bound + g_u[(i, j)] * width)
                     .sum();
                 (1.0 + self.options.influence_margin) * s
             })
@@ -279,7 +280,7 @@ impl OutputZeroingDesign {
             a21: to_static("A21", self.coords.a21())?,
             a22_minus_a21_l: to_static("A22 − A21 L", a22_l.as_ref())?,
             lambda: to_static("Λ", lambda.as_ref())?,
-            forced_bound: SVector::<f64, M>::from_fn(|i, _| forced[i]),
+            forced_bound: static_vector("forced bound (const M)", &forced)?,
             initial_error_bound: self.initial_error_bound,
             initial_estimate: SVector::zeros(),
         })
@@ -386,7 +387,7 @@ impl OutputZeroingDesign {
         let (b2, _) = self.b2_static::<1>()?;
         let law = SisoHysteresisLaw::new(
             actuator,
-            b2[(0, 0)],
+            b2.x,
             self.options.gamma,
             self.options.eta,
             self.options.switching,
@@ -410,7 +411,7 @@ impl OutputZeroingDesign {
     ) -> Result<OutputZeroingController<K, M, MimoHysteresisLaw<M>>, ControlError> {
         let actuators = self.actuator_channels::<M>(initial_actuators)?;
         let (b2, b2_inv) = self.b2_static::<M>()?;
-        let widths = SVector::<f64, M>::from_fn(|j, _| self.actuator_width[j]);
+        let widths = static_vector("actuator widths (const M)", &self.actuator_width)?;
         let law = MimoHysteresisLaw::new(
             actuators,
             b2,
@@ -427,4 +428,18 @@ impl OutputZeroingDesign {
             sample_period,
         ))
     }
+}
+
+/// `values` as a fixed-size vector, refusing a length other than M.
+fn static_vector<const M: usize>(
+    what: &'static str,
+    values: &[f64],
+) -> Result<SVector<f64, M>, ControlError> {
+    <[f64; M]>::try_from(values)
+        .map(SVector::from)
+        .map_err(|_| ControlError::ChannelCountMismatch {
+            what,
+            expected: values.len(),
+            found: M,
+        })
 }

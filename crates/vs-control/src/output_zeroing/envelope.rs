@@ -104,14 +104,15 @@ impl VertexLines {
             intercept: [0.0; MAX_VERTICES],
             len: 1 << which.len(),
         };
-        for vertex in 0..lines.len {
+        let slots = lines.slope.iter_mut().zip(lines.intercept.iter_mut());
+        for (vertex, (slope, intercept)) in slots.enumerate().take(lines.len) {
             let mut k = nominal;
             for (bit, &p) in which.iter().enumerate() {
                 let sign = if vertex & (1 << bit) == 0 { -1.0 } else { 1.0 };
                 k = k.with(p, nominal.get(p) + sign * parameters.radius(p));
             }
-            lines.slope[vertex] = k.get(slope_of);
-            lines.intercept[vertex] = k.branch_value(branch, 0.0);
+            *slope = k.get(slope_of);
+            *intercept = k.branch_value(branch, 0.0);
         }
         lines
     }
@@ -122,11 +123,15 @@ impl VertexLines {
         let mut lo = f64::INFINITY;
         let mut hi = f64::NEG_INFINITY;
         let mut scale = 0.0_f64;
-        for k in 0..self.len {
-            let value = self.slope[k] * v + self.intercept[k];
+        // Invariant: `len ≤ MAX_VERTICES`, by `VertexLines::new` (at most five parameters,
+        // 2⁵ vertices).
+        #[allow(clippy::indexing_slicing)]
+        let (slopes, intercepts) = (&self.slope[..self.len], &self.intercept[..self.len]);
+        for (&slope, &intercept) in slopes.iter().zip(intercepts) {
+            let value = slope * v + intercept;
             lo = lo.min(value);
             hi = hi.max(value);
-            scale = scale.max(self.intercept[k].abs() + (self.slope[k] * v).abs());
+            scale = scale.max(intercept.abs() + (slope * v).abs());
         }
         let margin = 16.0 * f64::EPSILON * scale;
         (lo - margin, hi + margin)
@@ -276,6 +281,20 @@ impl HysteresisEnvelope {
         }
     }
 
+    /// The vertex lines, floor and ceiling of `branch` (stored in the order of `Branch::ALL`).
+    #[inline]
+    fn branch_bounds(&self, branch: Branch) -> (&VertexLines, f64, f64) {
+        let (lines, floors, ceilings) = (&self.lines, &self.floors, &self.ceilings);
+        match branch {
+            Branch::Right => (&lines[0], floors[0], ceilings[0]),
+            Branch::Left => (&lines[1], floors[1], ceilings[1]),
+            Branch::Top => (&lines[2], floors[2], ceilings[2]),
+            Branch::Bottom => (&lines[3], floors[3], ceilings[3]),
+            Branch::Superior => (&lines[4], floors[4], ceilings[4]),
+            Branch::Inferior => (&lines[5], floors[5], ceilings[5]),
+        }
+    }
+
     /// The envelope of `side` at `v`, with the active set of the region containing `probe`.
     fn envelope_in(&self, side: Side, probe: f64, v: f64) -> f64 {
         let branches: [Branch; 4] = match side {
@@ -300,11 +319,11 @@ impl HysteresisEnvelope {
             if !self.active(side, b, probe) {
                 continue;
             }
-            let index = Branch::ALL.iter().position(|&x| x == b).unwrap_or(0);
-            let (lo, hi) = self.lines[index].range(v);
+            let (lines, floor, ceiling) = self.branch_bounds(b);
+            let (lo, hi) = lines.range(v);
             value = match side {
-                Side::Ascending => value.min(lo.max(self.floors[index])),
-                Side::Descending => value.max(hi.min(self.ceilings[index])),
+                Side::Ascending => value.min(lo.max(floor)),
+                Side::Descending => value.max(hi.min(ceiling)),
             };
         }
         value

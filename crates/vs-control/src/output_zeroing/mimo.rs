@@ -70,26 +70,27 @@ impl<const M: usize> ZeroingLaw<M> for MimoHysteresisLaw<M> {
     fn command(&mut self, inputs: &LawInputs<M>) -> SVector<f64, M> {
         let k = switching_gain(inputs, self.gamma, self.eta) + self.box_coupling;
         self.last_gain = k;
-        let w = SVector::<f64, M>::from_fn(|i, _| {
-            -k[i] * self.switching.apply(inputs.measured_output[i])
+        let w = k.zip_map(&inputs.measured_output, |k_i, y_i| {
+            -k_i * self.switching.apply(y_i)
         });
         let centre = self.b2_inverse * w;
         let mut infeasible = false;
         let mut v = self.last_command;
-        for j in 0..M {
-            let envelope = self.actuators[j].envelope();
-            let (lo, hi) = (
-                centre[j] - self.half_widths[j],
-                centre[j] + self.half_widths[j],
-            );
+        let channels = self
+            .actuators
+            .iter()
+            .zip(centre.iter().zip(self.half_widths.iter()));
+        for (v_j, (actuator, (&centre_j, &half_width))) in v.iter_mut().zip(channels) {
+            let envelope = actuator.envelope();
+            let (lo, hi) = (centre_j - half_width, centre_j + half_width);
             let from_below = envelope.input_guaranteeing_at_least(lo);
             let from_above = envelope.input_guaranteeing_at_most(hi);
             match (from_below, from_above) {
-                (Some(a), _) if envelope.upper(a) <= hi => v[j] = a,
-                (_, Some(b)) if envelope.lower(b) >= lo => v[j] = b,
+                (Some(a), _) if envelope.upper(a) <= hi => *v_j = a,
+                (_, Some(b)) if envelope.lower(b) >= lo => *v_j = b,
                 (Some(a), Some(b)) => {
                     infeasible = true;
-                    v[j] = 0.5 * (a + b);
+                    *v_j = 0.5 * (a + b);
                 }
                 _ => infeasible = true,
             }
@@ -100,7 +101,11 @@ impl<const M: usize> ZeroingLaw<M> for MimoHysteresisLaw<M> {
     }
 
     fn nominal_actuator(&mut self, v: &SVector<f64, M>) -> SVector<f64, M> {
-        SVector::<f64, M>::from_fn(|j, _| self.actuators[j].nominal_step(v[j]))
+        let mut u_hat = SVector::<f64, M>::zeros();
+        for ((u_j, actuator), &v_j) in u_hat.iter_mut().zip(&mut self.actuators).zip(v.iter()) {
+            *u_j = actuator.nominal_step(v_j);
+        }
+        u_hat
     }
 
     fn reset(&mut self) {

@@ -155,10 +155,11 @@ impl<const K: usize, const M: usize, Law: ZeroingLaw<M>> Controller
         let y_m = measurement.measured_output;
         let mut y_hat = SVector::<f64, M>::zeros();
         let mut y_bound = SVector::<f64, M>::zeros();
-        for i in 0..M {
-            let (estimate, bound) = self.sensors[i].estimate(y_m[i]);
-            y_hat[i] = estimate;
-            y_bound[i] = bound;
+        let channels = self.sensors.iter().zip(y_m.iter());
+        for ((sensor, &y), (estimate, bound)) in
+            channels.zip(y_hat.iter_mut().zip(y_bound.iter_mut()))
+        {
+            (*estimate, *bound) = sensor.estimate(y);
         }
         if !self.started {
             // η̂(0) = x̂1(0) + L ŷ(0).
@@ -168,8 +169,8 @@ impl<const K: usize, const M: usize, Law: ZeroingLaw<M>> Controller
         let known = m.a21 * self.eta_hat + m.a22_minus_a21_l * y_hat;
         let transient = m.a21 * self.power;
         let mut bound = m.forced_bound + m.lambda * y_bound;
-        for i in 0..M {
-            bound[i] += transient.row(i).norm() * m.initial_error_bound;
+        for (b, row) in bound.iter_mut().zip(transient.row_iter()) {
+            *b += row.norm() * m.initial_error_bound;
         }
         let inputs = LawInputs {
             measured_output: y_m,
@@ -194,6 +195,9 @@ impl<const K: usize, const M: usize, Law: ZeroingLaw<M>> Controller
         self.law.reset();
     }
 
+    // Invariant: `len = PER_CHANNEL · M + min(K, MAX_X1_DIAGNOSTICS)`, which for each M of
+    // the arms is at most the length `PER_CHANNEL · M + MAX_X1_DIAGNOSTICS` of its list.
+    #[allow(clippy::indexing_slicing)]
     fn diagnostic_names(&self) -> &'static [&'static str] {
         let len = PER_CHANNEL * M + K.min(MAX_X1_DIAGNOSTICS);
         match M {
@@ -209,16 +213,22 @@ impl<const K: usize, const M: usize, Law: ZeroingLaw<M>> Controller
             return;
         }
         let gain = self.law.last_gain();
-        for i in 0..M {
-            let base = PER_CHANNEL * i;
-            out[base] = self.last_y_hat[i];
-            out[base + 1] = self.last_inputs.bound[i];
-            out[base + 2] = self.last_inputs.known[i];
-            out[base + 3] = self.last_u_hat[i];
-            out[base + 4] = gain[i];
+        let channels = self
+            .last_y_hat
+            .iter()
+            .zip(self.last_inputs.bound.iter())
+            .zip(self.last_inputs.known.iter())
+            .zip(self.last_u_hat.iter())
+            .zip(gain.iter())
+            .map(|((((&y_hat, &bound), &known), &u_hat), &k)| [y_hat, bound, known, u_hat, k]);
+        for (slots, values) in out.chunks_exact_mut(PER_CHANNEL).zip(channels) {
+            for (slot, value) in slots.iter_mut().zip(values) {
+                *slot = value;
+            }
         }
-        for k in 0..K.min(MAX_X1_DIAGNOSTICS) {
-            out[PER_CHANNEL * M + k] = self.last_x1_hat[k];
+        let estimates = self.last_x1_hat.iter().take(MAX_X1_DIAGNOSTICS);
+        for (slot, &value) in out.iter_mut().skip(PER_CHANNEL * M).zip(estimates) {
+            *slot = value;
         }
     }
 }

@@ -49,14 +49,16 @@ pub(crate) fn switching_gain<const M: usize>(
     gamma: f64,
     eta: f64,
 ) -> SVector<f64, M> {
-    SVector::<f64, M>::from_fn(|i, _| gamma * (inputs.known[i].abs() + inputs.bound[i] + eta))
+    inputs.known.zip_map(&inputs.bound, |known, bound| {
+        gamma * (known.abs() + bound + eta)
+    })
 }
 
 impl<const M: usize> ZeroingLaw<M> for SensorOnlyLaw<M> {
     fn command(&mut self, inputs: &LawInputs<M>) -> SVector<f64, M> {
         let k = switching_gain(inputs, self.gamma, self.eta);
-        let w = SVector::<f64, M>::from_fn(|i, _| {
-            -k[i] * self.switching.apply(inputs.measured_output[i])
+        let w = k.zip_map(&inputs.measured_output, |k_i, y_i| {
+            -k_i * self.switching.apply(y_i)
         });
         self.last_gain = k;
         self.b2_inverse * w

@@ -76,9 +76,9 @@ impl SisoHysteresisLaw {
 
 impl ZeroingLaw<1> for SisoHysteresisLaw {
     fn command(&mut self, inputs: &LawInputs<1>) -> SVector<f64, 1> {
-        let k = switching_gain(inputs, self.gamma, self.eta)[0];
+        let k = switching_gain(inputs, self.gamma, self.eta).x;
         self.last_gain = k;
-        let y_m = inputs.measured_output[0];
+        let y_m = inputs.measured_output.x;
         let s = self.switching.apply(y_m);
         let plus = guaranteed_command(&self.actuator, self.b2, k, 1.0);
         let minus = guaranteed_command(&self.actuator, self.b2, k, -1.0);
