@@ -3,6 +3,9 @@
 //! and 4) on seeded random pairs, the regular form, and the backlash describing function in
 //! closed form and from a simulated element.
 
+// Benchmark tooling, not library code: it may index directly and panic on a failed set-up.
+#![allow(clippy::indexing_slicing, clippy::panic)]
+
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use vs_benches::systems::{placement_options, random_pair, shifted_poles};

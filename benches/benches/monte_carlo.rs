@@ -1,6 +1,9 @@
 //! Monte Carlo throughput: closed-loop steps per second over a seeded campaign of paper-A
 //! runs (Fig. 3a, 20,000 steps each) on a local pool of 1 and of 2 threads.
 
+// Benchmark tooling, not library code: it may index directly and panic on a failed set-up.
+#![allow(clippy::indexing_slicing, clippy::panic)]
+
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use vs_benches::campaign::{STEPS_PER_RUN, run_campaign};

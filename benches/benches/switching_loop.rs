@@ -6,6 +6,9 @@
 //! (Theorem 4.1) and the actuator-and-sensor law (Theorem 5.1) with its hysteresis-aware
 //! choice of the command, one controller update each.
 
+// Benchmark tooling, not library code: it may index directly and panic on a failed set-up.
+#![allow(clippy::indexing_slicing, clippy::panic)]
+
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use nalgebra::SVector;
 use std::hint::black_box;

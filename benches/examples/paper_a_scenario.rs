@@ -13,6 +13,9 @@
 //! prints the campaign's wall time and its closed-loop steps per second. `--hand-written`
 //! times the straight-line baseline of the same loop instead of the library's path.
 
+// Benchmark tooling, not library code: it may index directly and panic on a failed set-up.
+#![allow(clippy::indexing_slicing, clippy::panic)]
+
 use std::io::Write;
 use std::process::ExitCode;
 use std::time::Instant;

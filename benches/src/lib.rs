@@ -6,6 +6,9 @@
 //! Every set-up returns `vs_sim::SimError` rather than panicking, so benchmarks, examples
 //! and tests share one code path.
 
+// Benchmark tooling, not library code: it may index directly and panic on a failed set-up.
+#![allow(clippy::indexing_slicing, clippy::panic)]
+
 pub mod baseline;
 pub mod campaign;
 pub mod loops;

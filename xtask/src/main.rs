@@ -2,6 +2,8 @@
 
 // A binary has no public API: `pub` marks what a module offers to its siblings.
 #![allow(unreachable_pub)]
+// A build tool, not library code: it may index directly and panic on a broken invariant.
+#![allow(clippy::indexing_slicing, clippy::panic)]
 
 mod plot;
 mod report;

@@ -1,5 +1,10 @@
 //! Integration tests of vs-control, compiled as one binary.
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing,
+    clippy::panic
+)]
 
 mod errors_inventory;
 mod model_following;

@@ -1,7 +1,12 @@
 //! Integration tests of vs-design, compiled as one binary: paper A's design example, the
 //! regular form and designed surfaces on random systems, and pole placement against scipy,
 //! on random systems and on every refusal.
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing,
+    clippy::panic
+)]
 
 mod errors_inventory;
 mod paper_a;

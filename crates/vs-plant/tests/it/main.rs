@@ -3,7 +3,12 @@
 //! its defining properties, and the describing functions against Fourier integrals of the
 //! simulated elements.
 
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing,
+    clippy::panic
+)]
 
 mod b747;
 mod dc_motor;

@@ -2,7 +2,12 @@
 //! loops of both papers on small hand-solvable cases, run errors, CSV output and Monte Carlo
 //! campaigns.
 
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing,
+    clippy::panic
+)]
 
 mod allocation;
 mod common;
