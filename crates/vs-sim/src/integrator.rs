@@ -95,10 +95,14 @@ impl Integrator {
     }
 }
 
-/// Checks `|R(hλ)| ≤ 1 + STABILITY_TOLERANCE` for every eigenvalue λ of `a` with `Re λ < 0`.
+/// Checks `|R(hλ)| ≤ max(1, e^{h Re λ}) + STABILITY_TOLERANCE` for every eigenvalue λ of `a`:
+/// the method must not amplify a mode faster than the exact solution does.
 ///
-/// Unstable and marginal modes (`Re λ ≥ 0`) are not checked: their continuous solution does
-/// not decay either.
+/// For a decaying mode this is the absolute stability region `|R(hλ)| ≤ 1`. For an undamped
+/// or growing mode the bound is the exact growth `e^{h Re λ}` per step, so an undamped
+/// oscillator is refused where the method would make it grow (Euler and Heun at any step,
+/// RK4 beyond `h|ω| = 2√2`), as a lightly damped one always was; a pure integrator
+/// (λ = 0, R = 1) passes.
 ///
 /// # Errors
 /// [`SimError::InvalidParameter`] for a step that is not finite and positive;
@@ -113,11 +117,9 @@ pub fn check_stability<const N: usize>(
     crate::propagator::check_step(h)?;
     let a = from_static(a);
     for lambda in eigenvalues(a.as_ref())? {
-        if lambda.re >= 0.0 {
-            continue;
-        }
+        let exact_growth = (h * lambda.re).exp().max(1.0);
         let amplification = integrator.stability_polynomial(lambda * h).norm();
-        if amplification > 1.0 + STABILITY_TOLERANCE {
+        if amplification > exact_growth + STABILITY_TOLERANCE {
             return Err(SimError::UnstableStep {
                 block,
                 integrator: integrator.name(),
@@ -153,6 +155,34 @@ mod tests {
             .stability_polynomial(Complex64::new(0.0, 2.0 * 2.0_f64.sqrt()))
             .norm();
         assert!((r - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn stability_check_compares_undamped_and_growing_modes_with_their_exact_growth() {
+        // An undamped oscillator with ω = 10: R(jhω) for Euler is 1 + jhω, modulus > 1 for
+        // every h > 0; RK4 keeps modulus ≤ 1 up to hω = 2√2.
+        let omega = 10.0;
+        let oscillator = SMatrix::<f64, 2, 2>::new(0.0, omega, -omega, 0.0);
+        for integrator in [Integrator::Euler, Integrator::Heun] {
+            assert!(matches!(
+                check_stability("plant", integrator, &oscillator, 1e-3),
+                Err(SimError::UnstableStep { amplification, .. }) if amplification > 1.0
+            ));
+        }
+        let limit = 2.0 * 2.0_f64.sqrt() / omega;
+        assert!(check_stability("plant", Integrator::Rk4, &oscillator, limit * 0.999).is_ok());
+        assert!(check_stability("plant", Integrator::Rk4, &oscillator, limit * 1.001).is_err());
+        // A double integrator (λ = 0 twice) has R = 1 for every method: accepted.
+        let double_integrator = SMatrix::<f64, 2, 2>::new(0.0, 1.0, 0.0, 0.0);
+        for integrator in [Integrator::Euler, Integrator::Heun, Integrator::Rk4] {
+            assert!(check_stability("plant", integrator, &double_integrator, 0.5).is_ok());
+        }
+        // A growing mode λ = 1: Euler's 1 + h stays below e^h, accepted; a mode 1 ± 10j under
+        // Euler at h = 0.1 grows by |1.1 + j| = 1.487 per step against e^0.1 = 1.105: refused.
+        let growing = SMatrix::<f64, 1, 1>::new(1.0);
+        assert!(check_stability("plant", Integrator::Euler, &growing, 0.1).is_ok());
+        let growing_oscillator = SMatrix::<f64, 2, 2>::new(1.0, 10.0, -10.0, 1.0);
+        assert!(check_stability("plant", Integrator::Euler, &growing_oscillator, 0.1).is_err());
     }
 
     #[test]
