@@ -88,8 +88,14 @@ pub struct ClosedLoop<
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LoopState<const NP: usize, const NM: usize, const M: usize> {
     step_index: usize,
+    /// `step_index` as a float, counted up by exact additions of 1 (every integer below
+    /// 2⁵³ is a double), so that `t_k = k h` needs no integer conversion per step.
+    grid_index: f64,
     step: f64,
     sample_ratio: usize,
+    /// Whether some disturbance is not identically zero (decided by [`ClosedLoop::start`]):
+    /// without one, a step sums no disturbance at all.
+    disturbed: bool,
     /// Steps left before the next controller sample (0: this instant is one); a countdown
     /// instead of `k % ratio`, whose integer division costs more than the rest of the check.
     until_sample: usize,
@@ -105,8 +111,9 @@ impl<const NP: usize, const NM: usize, const M: usize> LoopState<NP, NM, M> {
         self.step_index
     }
     /// The next grid instant `t_k = k h`.
+    #[inline]
     pub fn time(&self) -> f64 {
-        self.step_index as f64 * self.step
+        self.grid_index * self.step
     }
     /// The plant state `x_p(t_k)`.
     pub fn plant_state(&self) -> &SVector<f64, NP> {
@@ -191,7 +198,6 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
             let t = state.time();
             let sampled = self.sample(&mut state, Some(&mut diagnostics))?;
             if k % config.decimation == 0 {
-                let mut j = 0;
                 let parts: [&[f64]; 8] = [
                     &[t],
                     sampled.reference.as_slice(),
@@ -202,9 +208,9 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
                     state.actuator_output.as_slice(),
                     &diagnostics,
                 ];
-                for part in parts {
-                    row[j..j + part.len()].copy_from_slice(part);
-                    j += part.len();
+                // The row was sized for exactly these parts, in this order.
+                for (slot, value) in row.iter_mut().zip(parts.into_iter().flatten()) {
+                    *slot = *value;
                 }
                 trace.push_row(&row)?;
             }
@@ -218,7 +224,9 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
 
     /// Checks the block steps and the controller period, resets the controller, the actuator
     /// and the sensor, and returns the state at `t_0 = 0` (the initial states, v = u = 0),
-    /// ready for [`ClosedLoop::step`].
+    /// ready for [`ClosedLoop::step`]. The state keeps what is decided here once for the
+    /// whole run: the step, the controller's period in steps and whether any disturbance can
+    /// be non-zero; change the loop's parts before `start`, not between steps.
     ///
     /// # Errors
     /// [`SimError::StepMismatch`] when plant and model steps differ;
@@ -242,6 +250,11 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
         self.sensor.reset();
         Ok(LoopState {
             step_index: 0,
+            grid_index: 0.0,
+            disturbed: self
+                .disturbances
+                .iter()
+                .any(|disturbance| !disturbance.is_identically_zero()),
             step,
             sample_ratio,
             until_sample: 0,
@@ -340,7 +353,10 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
         Ctrl: Controller<Measurement = LoopMeasurement<NM, P, R>, Output = SVector<f64, M>>,
     {
         let t = state.time();
-        let reference = SVector::<f64, R>::from_fn(|i, _| self.reference[i].value(t));
+        let mut reference = SVector::<f64, R>::zeros();
+        for (value, signal) in reference.iter_mut().zip(&self.reference) {
+            *value = signal.value(t);
+        }
         let y = self
             .plant
             .output(t, &state.plant_state, &state.actuator_output);
@@ -381,24 +397,43 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
         Model: Propagator<NM, R, NM>,
     {
         let t = state.time();
-        let mut d = SVector::<f64, NP>::zeros();
-        for disturbance in &self.disturbances {
-            d += disturbance.value(t);
-        }
-        // A zero derivative term adds nothing: skip its product (paper A with F = 0).
-        if d.iter().all(|&value| value == 0.0) {
-            self.plant
-                .advance_undisturbed(t, &mut state.plant_state, &state.actuator_output);
+        // The sum of the disturbances, leaving out those whose level is zero at t: a zero
+        // term adds nothing to the sum (paper A with F = 0 sums nothing at all).
+        let mut d: Option<SVector<f64, NP>> = None;
+        let disturbances = if state.disturbed {
+            self.disturbances.as_slice()
         } else {
-            self.plant
-                .advance(t, &mut state.plant_state, &state.actuator_output, &d);
+            &[]
+        };
+        for disturbance in disturbances {
+            let level = disturbance.level(t);
+            if level != 0.0 {
+                *d.get_or_insert_with(SVector::zeros) += disturbance.direction() * level;
+            }
+        }
+        match d {
+            Some(d) if d.iter().any(|&value| value != 0.0) => {
+                self.plant
+                    .advance(t, &mut state.plant_state, &state.actuator_output, &d);
+            }
+            // A zero derivative term adds nothing: skip its product.
+            _ => {
+                self.plant
+                    .advance_undisturbed(t, &mut state.plant_state, &state.actuator_output);
+            }
         }
         self.model
             .advance_undisturbed(t, &mut state.model_state, reference);
         state.step_index += 1;
-        let t_next = state.time();
-        check_finite(t_next, self.plant.name(), state.plant_state.as_slice())?;
-        check_finite(t_next, self.model.name(), state.model_state.as_slice())?;
+        state.grid_index += 1.0;
+        // One test per step on the sum of both states: a NaN or infinite entry makes the sum
+        // NaN or infinite. Only then (or when finite entries overflow the sum) are the
+        // states scanned entry by entry, for the block and index the error names.
+        if !(state.plant_state.sum() + state.model_state.sum()).is_finite() {
+            let t_next = state.time();
+            check_finite(t_next, self.plant.name(), state.plant_state.as_slice())?;
+            check_finite(t_next, self.model.name(), state.model_state.as_slice())?;
+        }
         Ok(())
     }
 }
@@ -447,13 +482,13 @@ fn sample_ratio(period: f64, h: f64) -> Result<usize, SimError> {
 /// Reports the first non-finite entry.
 #[inline]
 fn check_finite(time: f64, block: &'static str, values: &[f64]) -> Result<(), SimError> {
-    match values.iter().position(|v| !v.is_finite()) {
+    match values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         None => Ok(()),
-        Some(index) => Err(SimError::NonFiniteState {
+        Some((index, &value)) => Err(SimError::NonFiniteState {
             time,
             block,
             index,
-            value: values[index],
+            value,
         }),
     }
 }
@@ -461,6 +496,119 @@ fn check_finite(time: f64, block: &'static str, values: &[f64]) -> Result<(), Si
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::elements::Passthrough;
+    use crate::propagator::{ExactZoh, NoBlock};
+    use crate::signals::Signal;
+    use vs_design::StateSpace;
+    use vs_design::dense::from_rows;
+    use vs_plant::block::LinearSystem;
+
+    /// A controller that commands a constant.
+    struct Constant {
+        level: f64,
+    }
+
+    impl Controller for Constant {
+        type Measurement = LoopMeasurement<0, 2, 0>;
+        type Output = SVector<f64, 1>;
+        fn sample_period(&self) -> f64 {
+            0.1
+        }
+        fn update(&mut self, _: &Self::Measurement) -> Self::Output {
+            SVector::<f64, 1>::new(self.level)
+        }
+        fn reset(&mut self) {}
+    }
+
+    /// `ẋ1 = 0`, `ẋ2 = u` with the given disturbances and initial state, stepped at 0.1.
+    fn integrator_loop(
+        initial: [f64; 2],
+        disturbances: Vec<LoadDisturbance<2>>,
+    ) -> ClosedLoop<ExactZoh<2, 1, 2>, NoBlock, Passthrough, Passthrough, Constant, 2, 0, 0> {
+        let sys = StateSpace::from_pair(
+            from_rows("A", &[&[0.0, 0.0], &[0.0, 0.0]]).unwrap(),
+            from_rows("B", &[&[0.0], &[1.0]]).unwrap(),
+        )
+        .unwrap();
+        let block = LinearSystem::<2, 1, 2>::from_state_space(&sys).unwrap();
+        ClosedLoop {
+            plant: ExactZoh::new("plant", &block, 0.1).unwrap(),
+            plant_initial: SVector::from(initial),
+            model: NoBlock::new(0.1).unwrap(),
+            model_initial: SVector::zeros(),
+            reference: [],
+            disturbances,
+            actuator: Passthrough,
+            sensor: Passthrough,
+            controller: Constant { level: 1.0 },
+        }
+    }
+
+    #[test]
+    fn finite_states_whose_sum_overflows_are_not_an_error() {
+        // 1e308 + 1e308 overflows, so the per-step test on the sum fails and the states are
+        // scanned: both entries are finite, the step succeeds and x2 moves by u h = 0.1.
+        let mut sim = integrator_loop([1e308, 1e308], Vec::new());
+        let mut state = sim.start().unwrap();
+        sim.step(&mut state).unwrap();
+        assert_eq!(state.plant_state()[0], 1e308);
+        assert_eq!(state.plant_state()[1], 1e308 + 0.1);
+        // A state that does overflow is named with its index: a disturbance of f64::MAX on
+        // x2 adds 0.1 · 1.8e308 over the step, and 1.7e308 + 1.8e307 is above f64::MAX.
+        let push = LoadDisturbance::new(
+            SVector::<f64, 2>::new(0.0, 1.0),
+            Signal::constant(f64::MAX).unwrap(),
+        )
+        .unwrap();
+        let mut sim = integrator_loop([1e308, 1.7e308], vec![push]);
+        let mut state = sim.start().unwrap();
+        assert!(matches!(
+            sim.step(&mut state),
+            Err(SimError::NonFiniteState {
+                block: "plant",
+                index: 1,
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn identically_zero_disturbances_are_skipped_and_others_are_not() {
+        let zero = |signal| LoadDisturbance::new(SVector::<f64, 2>::new(1.0, 1.0), signal).unwrap();
+        let mut none = integrator_loop([0.0, 0.0], Vec::new());
+        let mut zeros = integrator_loop(
+            [0.0, 0.0],
+            vec![
+                zero(Signal::constant(0.0).unwrap()),
+                zero(Signal::step(0.5, 0.0, 0.0).unwrap()),
+            ],
+        );
+        let a = none.run_without_trace(1.0).unwrap();
+        let b = zeros.run_without_trace(1.0).unwrap();
+        assert_eq!(a.plant_state(), b.plant_state());
+        // A step of 2 from t = 0.5 through direction e1: x1 gains 2 · 0.1 per step over the
+        // steps starting at 0.5, …, 0.9, that is 5 · 0.2 = 1 (to rounding), where x2 = t.
+        let mut pushed = integrator_loop(
+            [0.0, 0.0],
+            vec![
+                zero(Signal::constant(0.0).unwrap()),
+                LoadDisturbance::new(
+                    SVector::<f64, 2>::new(1.0, 0.0),
+                    Signal::step(0.5, 0.0, 2.0).unwrap(),
+                )
+                .unwrap(),
+            ],
+        );
+        let c = pushed.run_without_trace(1.0).unwrap();
+        assert!(
+            (c.plant_state()[0] - 1.0).abs() < 1e-12,
+            "{}",
+            c.plant_state()[0]
+        );
+        assert!((c.plant_state()[1] - 1.0).abs() < 1e-12);
+        assert!((c.time() - 1.0).abs() < 1e-15);
+        assert_eq!(c.step_index(), 10);
+    }
 
     #[test]
     fn period_ratio_accepts_decimal_multiples_and_refuses_others() {

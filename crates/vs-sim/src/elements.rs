@@ -32,7 +32,11 @@ impl<const K: usize> ElementBank<K> for Passthrough {
 impl<E: ScalarElement, const K: usize> ElementBank<K> for [E; K] {
     #[inline]
     fn step(&mut self, input: &SVector<f64, K>) -> SVector<f64, K> {
-        SVector::<f64, K>::from_fn(|i, _| self[i].step(input[i]))
+        let mut output = *input;
+        for (channel, element) in output.iter_mut().zip(self.iter_mut()) {
+            *channel = element.step(*channel);
+        }
+        output
     }
     fn reset(&mut self) {
         for element in self.iter_mut() {

@@ -165,7 +165,11 @@ pub struct ExactZoh<const N: usize, const M: usize, const P: usize> {
     d: SMatrix<f64, P, M>,
     /// `C = I` (so `P = N`) and `D = 0`: the output is the state, copied without a product.
     output_is_state: bool,
-    segments: Vec<ZohSegment<N, M>>,
+    /// The discretisation in force from t = 0.
+    initial: ZohSegment<N, M>,
+    /// The discretisations of the parameter changes, in time order (empty for an LTI block
+    /// without changes, whose step then looks up nothing).
+    changes: Vec<ZohSegment<N, M>>,
 }
 
 impl<const N: usize, const M: usize, const P: usize> ExactZoh<N, M, P> {
@@ -210,8 +214,8 @@ impl<const N: usize, const M: usize, const P: usize> ExactZoh<N, M, P> {
         changes: &[ParameterChange<N, M>],
     ) -> Result<Self, SimError> {
         check_step(step)?;
-        let mut segments = Vec::with_capacity(changes.len() + 1);
-        segments.push(discretise(0.0, block.a(), block.b(), step)?);
+        let initial = discretise(0.0, block.a(), block.b(), step)?;
+        let mut segments = Vec::with_capacity(changes.len());
         let mut previous = 0.0;
         for change in changes {
             if !(change.time.is_finite() && change.time > previous) {
@@ -239,7 +243,8 @@ impl<const N: usize, const M: usize, const P: usize> ExactZoh<N, M, P> {
             c,
             d,
             output_is_state,
-            segments,
+            initial,
+            changes: segments,
         })
     }
 
@@ -256,10 +261,9 @@ impl<const N: usize, const M: usize, const P: usize> ExactZoh<N, M, P> {
     /// The segment whose start is the latest at or before `t` (within the grid tolerance).
     #[inline]
     fn segment_at(&self, t: f64) -> &ZohSegment<N, M> {
-        let slack = GRID_TOLERANCE * self.step;
-        let mut current = &self.segments[0];
-        for segment in &self.segments[1..] {
-            if t + slack >= segment.start {
+        let mut current = &self.initial;
+        for segment in &self.changes {
+            if t + GRID_TOLERANCE * self.step >= segment.start {
                 current = segment;
             } else {
                 break;

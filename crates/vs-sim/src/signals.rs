@@ -18,6 +18,13 @@ pub struct Signal {
 #[derive(Debug, Clone, PartialEq)]
 enum Shape {
     Constant(f64),
+    /// One step, the common case, evaluated without a loop.
+    Step {
+        time: f64,
+        before: f64,
+        after: f64,
+    },
+    /// Two or more steps.
     Steps {
         initial: f64,
         steps: Vec<(f64, f64)>,
@@ -91,12 +98,19 @@ impl Signal {
             }
             previous = time;
         }
-        Ok(Self {
-            shape: Shape::Steps {
+        let shape = match *steps {
+            [] => Shape::Constant(initial),
+            [(time, after)] => Shape::Step {
+                time,
+                before: initial,
+                after,
+            },
+            _ => Shape::Steps {
                 initial,
                 steps: steps.to_vec(),
             },
-        })
+        };
+        Ok(Self { shape })
     }
 
     /// `slope · (t − start)` from `start` on, 0 before.
@@ -167,11 +181,37 @@ impl Signal {
         })
     }
 
+    /// Whether the signal is zero at every time: a zero constant, steps between zero
+    /// levels, a ramp of zero slope, a sine of zero amplitude, pulses between zero levels.
+    pub fn is_identically_zero(&self) -> bool {
+        match &self.shape {
+            Shape::Constant(level) => *level == 0.0,
+            Shape::Step { before, after, .. } => *before == 0.0 && *after == 0.0,
+            Shape::Steps { initial, steps } => {
+                *initial == 0.0 && steps.iter().all(|&(_, level)| level == 0.0)
+            }
+            Shape::Ramp { slope, .. } => *slope == 0.0,
+            Shape::Sine { amplitude, .. } => *amplitude == 0.0,
+            Shape::Pulses { low, high, .. } => *low == 0.0 && *high == 0.0,
+        }
+    }
+
     /// The value at time `t`.
     #[inline]
     pub fn value(&self, t: f64) -> f64 {
         match &self.shape {
             Shape::Constant(level) => *level,
+            Shape::Step {
+                time,
+                before,
+                after,
+            } => {
+                if t >= *time {
+                    *after
+                } else {
+                    *before
+                }
+            }
             Shape::Steps { initial, steps } => {
                 let mut level = *initial;
                 for &(time, next) in steps {
@@ -245,6 +285,24 @@ impl<const N: usize> LoadDisturbance<N> {
     pub fn value(&self, t: f64) -> SVector<f64, N> {
         self.direction * self.signal.value(t)
     }
+
+    /// The scalar level `s(t)`: [`LoadDisturbance::value`] is `direction · s(t)`.
+    #[inline]
+    pub fn level(&self, t: f64) -> f64 {
+        self.signal.value(t)
+    }
+
+    /// The direction vector.
+    pub fn direction(&self) -> &SVector<f64, N> {
+        &self.direction
+    }
+
+    /// Whether the disturbance is zero at every time: its signal
+    /// [`Signal::is_identically_zero`]. (A zero direction is not enough: a ramp can overflow
+    /// to infinity, and `0 · ∞` is NaN.)
+    pub fn is_identically_zero(&self) -> bool {
+        self.signal.is_identically_zero()
+    }
 }
 
 #[cfg(test)]
@@ -271,6 +329,37 @@ mod tests {
         .unwrap();
         assert_eq!(d.value(1.0), SVector::<f64, 2>::new(3.0, 0.0));
         assert_eq!(Signal::constant(4.0).unwrap().value(-7.0), 4.0);
+    }
+
+    #[test]
+    fn one_step_and_zero_signals() {
+        // A single step is its own shape; it must agree with the definition either side.
+        let s = Signal::step(1.0, -2.0, 3.0).unwrap();
+        assert_eq!(
+            [s.value(0.999), s.value(1.0), s.value(5.0)],
+            [-2.0, 3.0, 3.0]
+        );
+        assert_eq!(s, Signal::step_sequence(-2.0, &[(1.0, 3.0)]).unwrap());
+        assert_eq!(Signal::step_sequence(4.0, &[]).unwrap().value(1.0), 4.0);
+        assert!(Signal::constant(0.0).unwrap().is_identically_zero());
+        assert!(Signal::step(1.0, 0.0, 0.0).unwrap().is_identically_zero());
+        assert!(Signal::sine(0.0, 3.0, 1.0).unwrap().is_identically_zero());
+        assert!(Signal::ramp(2.0, 0.0).unwrap().is_identically_zero());
+        assert!(
+            !Signal::step(1.0, 0.0, 1e-300)
+                .unwrap()
+                .is_identically_zero()
+        );
+        assert!(
+            !Signal::step_sequence(0.0, &[(1.0, 0.0), (2.0, 1.0)])
+                .unwrap()
+                .is_identically_zero()
+        );
+        assert!(
+            !Signal::pulse_train(0.0, 1.0, 0.5, 0.0, 1.0)
+                .unwrap()
+                .is_identically_zero()
+        );
     }
 
     #[test]

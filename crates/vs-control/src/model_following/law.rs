@@ -143,13 +143,29 @@ impl<const N: usize, const M: usize, const Q: usize, const ND: usize>
     /// Computes the control for one sample.
     #[inline]
     pub fn control(&mut self, meas: &ModelFollowingMeasurement<N, Q, ND>) -> SVector<f64, M> {
+        let measured_term = self.law.c_d * meas.f_hat;
+        self.control_from(&meas.x_m, &meas.x_p, &meas.r, Some(&measured_term))
+    }
+
+    /// The law on borrowed parts of a measurement; `measured_term` is `C D F̂`, `None` when
+    /// F̂ is not measured (F̂ = 0, whose term `C D · 0` would only subtract zeros).
+    #[inline(always)]
+    fn control_from(
+        &mut self,
+        x_m: &SVector<f64, N>,
+        x_p: &SVector<f64, N>,
+        r: &SVector<f64, Q>,
+        measured_term: Option<&SVector<f64, M>>,
+    ) -> SVector<f64, M> {
         let law = &self.law;
-        let e = meas.x_m - meas.x_p;
+        let e = x_m - x_p;
         let s = law.c * e;
-        let v =
-            law.c_am * e + law.c_am_minus_ap * meas.x_p + law.c_bm * meas.r - law.c_d * meas.f_hat;
+        let mut v = law.c_am * e + law.c_am_minus_ap * x_p + law.c_bm * r;
+        if let Some(term) = measured_term {
+            v -= term;
+        }
         let u_eq = law.g_inv * v;
-        let rho = law.abs_c_abar * meas.x_p.abs() + law.abs_cd_fbar + law.abs_c_bbar * u_eq.abs();
+        let rho = law.abs_c_abar * x_p.abs() + law.abs_cd_fbar + law.abs_c_bbar * u_eq.abs();
         let k = ((rho.max() + self.eta) * self.inv_one_minus_beta).max(self.gain_floor);
         let sigma = s.map(|si| self.switching.apply(si));
         self.last_s = s;
@@ -197,13 +213,12 @@ impl<const N: usize, const M: usize, const Q: usize, const ND: usize> Controller
 
     #[inline]
     fn update(&mut self, measurement: &Self::Measurement) -> Self::Output {
-        let meas = ModelFollowingMeasurement {
-            x_m: measurement.model_state,
-            x_p: measurement.measured_output,
-            r: measurement.reference,
-            f_hat: SVector::zeros(),
-        };
-        self.control(&meas)
+        self.control_from(
+            &measurement.model_state,
+            &measurement.measured_output,
+            &measurement.reference,
+            None,
+        )
     }
 
     fn reset(&mut self) {
@@ -211,7 +226,10 @@ impl<const N: usize, const M: usize, const Q: usize, const ND: usize> Controller
     }
 
     fn diagnostic_names(&self) -> &'static [&'static str] {
-        &DIAGNOSTIC_NAMES[..1 + M.min(8)]
+        // 1 + min(M, 8) ≤ 9 names always exist; the fallback is never taken.
+        DIAGNOSTIC_NAMES
+            .get(..1 + M.min(8))
+            .unwrap_or(&DIAGNOSTIC_NAMES)
     }
 
     fn diagnostics(&self, out: &mut [f64]) {

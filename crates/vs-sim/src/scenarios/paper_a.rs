@@ -126,16 +126,17 @@ impl PaperAConfig {
 /// The printed plant matrices as fixed-size matrices.
 pub fn printed_plant() -> (SMatrix<f64, 5, 5>, SVector<f64, 5>) {
     (
-        SMatrix::<f64, 5, 5>::from_fn(|i, j| PAPER_A_AP[i][j]),
-        SVector::<f64, 5>::from_fn(|i, _| PAPER_A_BP[i]),
+        // nalgebra reads an array of arrays as columns: the printed rows need a transpose.
+        SMatrix::<f64, 5, 5>::from(PAPER_A_AP).transpose(),
+        SVector::<f64, 5>::from(PAPER_A_BP),
     )
 }
 
 /// The printed reference model as fixed-size matrices.
 pub fn printed_model() -> (SMatrix<f64, 5, 5>, SVector<f64, 5>) {
     (
-        SMatrix::<f64, 5, 5>::from_fn(|i, j| PAPER_A_AM[i][j]),
-        SVector::<f64, 5>::from_fn(|i, _| PAPER_A_BM[i]),
+        SMatrix::<f64, 5, 5>::from(PAPER_A_AM).transpose(),
+        SVector::<f64, 5>::from(PAPER_A_BM),
     )
 }
 
@@ -168,11 +169,14 @@ pub fn switching_vector(choice: SurfaceChoice) -> Result<[f64; 5], SimError> {
         SurfaceChoice::Given(c) => Ok(c),
         SurfaceChoice::Computed => {
             let surface = computed_surface()?;
-            let mut c = [0.0; 5];
-            for (k, &state) in PAPER_A_REDUCED_STATES.iter().enumerate() {
-                c[state] = surface.c()[(0, k)];
-            }
-            Ok(c)
+            // State j takes the coefficient of its place k in the reduced model, 0 if the
+            // reduced model leaves it out (x3).
+            Ok(core::array::from_fn(|j| {
+                PAPER_A_REDUCED_STATES
+                    .iter()
+                    .position(|&state| state == j)
+                    .map_or(0.0, |k| surface.c()[(0, k)])
+            }))
         }
     }
 }
@@ -184,7 +188,7 @@ pub fn switching_vector(choice: SurfaceChoice) -> Result<[f64; 5], SimError> {
 pub fn paper_a_design(config: &PaperAConfig) -> Result<ModelFollowingDesign, SimError> {
     let (ap, bp) = printed_plant();
     let (am, bm) = printed_model();
-    let d = SVector::<f64, 5>::from_fn(|i, _| PAPER_A_D[i]);
+    let d = SVector::<f64, 5>::from(PAPER_A_D);
     let plant = UncertainPlant::with_relative_bounds(
         from_static(&ap),
         from_static(&bp),
@@ -194,7 +198,7 @@ pub fn paper_a_design(config: &PaperAConfig) -> Result<ModelFollowingDesign, Sim
         vec![config.f_bound],
     )?;
     let c = switching_vector(config.surface)?;
-    let c = Mat::from_fn(1, 5, |_, j| c[j]);
+    let c = Mat::from_fn(1, c.len(), |_, j| c.get(j).copied().unwrap_or(0.0));
     let options = ModelFollowingOptions {
         eta: config.eta,
         switching: config.switching,
@@ -231,7 +235,7 @@ pub fn paper_a_loop(config: &PaperAConfig) -> Result<PaperALoop, SimError> {
         from_static(&identity),
         Mat::zeros(5, 1),
     )?)?;
-    let d = SVector::<f64, 5>::from_fn(|i, _| PAPER_A_D[i]);
+    let d = SVector::<f64, 5>::from(PAPER_A_D);
     Ok(ClosedLoop {
         plant: ExactZoh::new("plant", &plant, config.step)?,
         plant_initial: SVector::zeros(),

@@ -60,15 +60,14 @@ impl TruthPlant {
 
     /// The initial state at the equilibrium (x1 = 0).
     pub fn initial_state(&self) -> SVector<f64, 6> {
-        let s = self.equilibrium.state;
-        SVector::<f64, 6>::from_column_slice(&[0.0, s[0], s[1], s[2], s[3], s[4]])
+        let [s0, s1, s2, s3, s4]: [f64; 5] = self.equilibrium.state.into();
+        SVector::<f64, 6>::new(0.0, s0, s1, s2, s3, s4)
     }
 
     /// The derivative direction of a load-torque change (only ω_l: −1/J_l).
     pub fn load_torque_direction(&self) -> SVector<f64, 6> {
-        let mut d = SVector::<f64, 6>::zeros();
-        d[1] = -1.0 / self.gear.params().values().load_inertia;
-        d
+        let load_inertia = self.gear.params().values().load_inertia;
+        SVector::<f64, 6>::new(0.0, -1.0 / load_inertia, 0.0, 0.0, 0.0, 0.0)
     }
 }
 
@@ -77,16 +76,9 @@ impl ContinuousBlock<6, 1, 5> for TruthPlant {
     fn derivative(&self, t: f64, z: &SVector<f64, 6>, u: &SVector<f64, 1>) -> SVector<f64, 6> {
         let x = SVector::<f64, 5>::new(z[1], z[2], z[3], z[4], z[5]);
         let mut inputs = self.equilibrium.inputs;
-        inputs[0] += u[0];
-        let dx = self.gear.derivative(t, &x, &inputs);
-        SVector::<f64, 6>::from_column_slice(&[
-            -(z[1] - self.equilibrium.state[0]),
-            dx[0],
-            dx[1],
-            dx[2],
-            dx[3],
-            dx[4],
-        ])
+        inputs.x += u.x;
+        let [d0, d1, d2, d3, d4]: [f64; 5] = self.gear.derivative(t, &x, &inputs).into();
+        SVector::<f64, 6>::new(-(z[1] - self.equilibrium.state.x), d0, d1, d2, d3, d4)
     }
 
     #[inline]
@@ -118,8 +110,7 @@ pub type TruthLoop = ClosedLoop<
 pub fn truth_loop(config: &PaperAConfig, load_torque: Signal) -> Result<TruthLoop, SimError> {
     let linear = paper_a_loop(config)?;
     let plant = TruthPlant::paper_a()?;
-    let mut e1 = SVector::<f64, 6>::zeros();
-    e1[0] = 1.0;
+    let e1 = SVector::<f64, 6>::x();
     Ok(ClosedLoop {
         plant_initial: plant.initial_state(),
         disturbances: vec![

@@ -265,7 +265,9 @@ pub fn mimo_plant() -> Result<StateSpace, SimError> {
 }
 
 fn selection(rows: &[usize]) -> Mat<f64> {
-    Mat::from_fn(rows.len(), 4, |i, j| if rows[i] == j { 1.0 } else { 0.0 })
+    Mat::from_fn(rows.len(), 4, |i, j| {
+        if rows.get(i) == Some(&j) { 1.0 } else { 0.0 }
+    })
 }
 
 /// The SISO output coordinates with x1 = [β, p, φ].
@@ -488,7 +490,7 @@ impl Controller for YawDamper {
     }
 
     fn update(&mut self, m: &Self::Measurement) -> SVector<f64, 1> {
-        let y = m.measured_output[0];
+        let y = m.measured_output.x;
         // x' = −a x + y, z = y − a x (= s/(s + a) y); exact for y held over the period.
         let z = y - self.pole * self.washout_state;
         self.washout_state = self.decay * self.washout_state + (1.0 - self.decay) / self.pole * y;
