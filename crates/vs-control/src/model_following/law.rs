@@ -102,7 +102,8 @@ pub struct ModelFollowingController<const N: usize, const M: usize, const Q: usi
     law: LawMatrices<N, M, Q, ND>,
     sample_period: f64,
     inv_one_minus_beta: f64,
-    eta: f64,
+    /// `|C D| f̄ + η`, the part of `ρ + η` that does not depend on the state.
+    rho_offset: SMatrix<f64, M, 1>,
     gain_floor: f64,
     switching: SwitchingFunction,
     last_s: SVector<f64, M>,
@@ -122,10 +123,10 @@ impl<const N: usize, const M: usize, const Q: usize, const ND: usize>
         switching: SwitchingFunction,
     ) -> Self {
         Self {
+            rho_offset: law.abs_cd_fbar.add_scalar(eta),
             law,
             sample_period,
             inv_one_minus_beta: 1.0 / (1.0 - beta),
-            eta,
             gain_floor,
             switching,
             last_s: SVector::zeros(),
@@ -157,21 +158,46 @@ impl<const N: usize, const M: usize, const Q: usize, const ND: usize>
         r: &SVector<f64, Q>,
         measured_term: Option<&SVector<f64, M>>,
     ) -> SVector<f64, M> {
+        // The sums are grouped so that the terms known early (those of x_p, r and the
+        // constants) are added before the ones that wait on e, u_eq: the same law, with a
+        // shorter chain of dependent operations from x_p to u (one step of the loop waits
+        // on it).
         let law = &self.law;
         let e = x_m - x_p;
-        let s = law.c * e;
-        let mut v = law.c_am * e + law.c_am_minus_ap * x_p + law.c_bm * r;
+        let s = interleaved_product(&law.c, &e);
+        let mut v_known = law.c_am_minus_ap * x_p + law.c_bm * r;
         if let Some(term) = measured_term {
-            v -= term;
+            v_known -= term;
         }
-        let u_eq = law.g_inv * v;
-        let rho = law.abs_c_abar * x_p.abs() + law.abs_cd_fbar + law.abs_c_bbar * u_eq.abs();
-        let k = ((rho.max() + self.eta) * self.inv_one_minus_beta).max(self.gain_floor);
-        let sigma = s.map(|si| self.switching.apply(si));
+        let u_eq = law.g_inv * (interleaved_product(&law.c_am, &e) + v_known);
+        let rho_known = law.abs_c_abar * x_p.abs() + self.rho_offset;
+        // ρ + η, η already inside `rho_offset`.
+        let rho_eta = rho_known + law.abs_c_bbar * u_eq.abs();
+        let raw_gain = rho_eta.max() * self.inv_one_minus_beta;
+        // `f64::max` without its NaN branch: a NaN raw gain gives the floor either way.
+        let k = if raw_gain > self.gain_floor {
+            raw_gain
+        } else {
+            self.gain_floor
+        };
+        // σ(S) k: for `sign` the products k · (±1, 0) are exactly k, −k and 0, so they are
+        // chosen rather than multiplied, one multiplication less on the path to u.
+        let switching_term = match self.switching {
+            SwitchingFunction::Sign => s.map(|si| {
+                if si > 0.0 {
+                    k
+                } else if si < 0.0 {
+                    -k
+                } else {
+                    0.0
+                }
+            }),
+            SwitchingFunction::BoundaryLayer { .. } => s.map(|si| self.switching.apply(si) * k),
+        };
         self.last_s = s;
         self.last_gain = k;
         self.last_u_eq = u_eq;
-        u_eq + law.g_inv * (sigma * k)
+        u_eq + law.g_inv * switching_term
     }
 
     /// The sliding variable at the last sample.
@@ -195,6 +221,31 @@ impl<const N: usize, const M: usize, const Q: usize, const ND: usize>
         self.last_s = SVector::zeros();
         self.last_gain = 0.0;
         self.last_u_eq = SVector::zeros();
+    }
+}
+
+/// `A x` with the even and the odd columns summed separately and then added: the same
+/// products as nalgebra's column-by-column sum, grouped so that the chain of dependent
+/// additions is about half as long.
+#[inline(always)]
+fn interleaved_product<const R: usize, const C: usize>(
+    a: &SMatrix<f64, R, C>,
+    x: &SVector<f64, C>,
+) -> SVector<f64, R> {
+    let mut even: Option<SVector<f64, R>> = None;
+    let mut odd: Option<SVector<f64, R>> = None;
+    for (j, (column, &weight)) in a.column_iter().zip(x.iter()).enumerate() {
+        let term = column * weight;
+        let sum = if j % 2 == 0 { &mut even } else { &mut odd };
+        *sum = Some(match sum.take() {
+            Some(partial) => partial + term,
+            None => term,
+        });
+    }
+    match (even, odd) {
+        (Some(even), Some(odd)) => even + odd,
+        (Some(even), None) => even,
+        _ => SVector::zeros(),
     }
 }
 
