@@ -1,6 +1,7 @@
 //! Benchmarks of the run-time loop of paper A: the VSMFC step alone (n = 5), one closed-loop
-//! step with exact ZOH, with RK4 and with an actuator backlash, the hand-written baseline of
-//! the same step, and the full Fig. 3a scenario (2 s at 1e-4 s, 20,000 steps) on both paths.
+//! step with exact ZOH, with RK4 and with an actuator backlash, the hand-written baselines of
+//! the same step (dense, and with the structural zeros left out), and the full Fig. 3a
+//! scenario (2 s at 1e-4 s, 20,000 steps) on all three paths.
 //!
 //! Paper B's observer-based laws (n = 4 plant, a 3-state observer): the sensor-only law
 //! (Theorem 4.1) and the actuator-and-sensor law (Theorem 5.1) with its hysteresis-aware
@@ -12,6 +13,7 @@ use std::hint::black_box;
 use vs_benches::baseline::HandWrittenPaperA;
 use vs_benches::campaign::{RUN_HORIZON, STEPS_PER_RUN};
 use vs_benches::loops::{paper_a_backlash_loop, paper_a_rk4_loop, paper_a_zoh_loop};
+use vs_benches::structured::StructuredPaperA;
 use vs_control::model_following::ModelFollowingMeasurement;
 
 fn fail<E: std::fmt::Display>(e: E) -> ! {
@@ -80,6 +82,12 @@ fn bench_closed_loop_step(c: &mut Criterion) {
         b.iter(|| black_box(&mut baseline).step())
     });
 
+    let mut structured = StructuredPaperA::figure_3a().unwrap_or_else(|e| fail(e));
+    structured.run(5_000);
+    group.bench_function("paper A exact ZOH (hand-written, structured)", |b| {
+        b.iter(|| black_box(&mut structured).step())
+    });
+
     let mut rk4 = paper_a_rk4_loop().unwrap_or_else(|e| fail(e));
     let mut state = rk4.start().unwrap_or_else(|e| fail(e));
     for _ in 0..5_000 {
@@ -113,6 +121,10 @@ fn bench_scenario(c: &mut Criterion) {
     let mut baseline = HandWrittenPaperA::figure_3a().unwrap_or_else(|e| fail(e));
     group.bench_function("hand-written", |b| {
         b.iter(|| black_box(&mut baseline).run(black_box(STEPS_PER_RUN)))
+    });
+    let mut structured = StructuredPaperA::figure_3a().unwrap_or_else(|e| fail(e));
+    group.bench_function("hand-written, structured", |b| {
+        b.iter(|| black_box(&mut structured).run(black_box(STEPS_PER_RUN)))
     });
     group.finish();
 }

@@ -6,12 +6,14 @@
 //! cargo run --release -p vs-benches --example paper_a_scenario -- --runs 1000
 //! cargo run --release -p vs-benches --example paper_a_scenario -- --runs 10000 --threads 2
 //! cargo run --release -p vs-benches --example paper_a_scenario -- --runs 1000 --hand-written
+//! cargo run --release -p vs-benches --example paper_a_scenario -- --runs 1000 --structured
 //! ```
 //!
 //! `--threads T` runs a seeded Monte Carlo campaign of N runs (initial speed errors drawn
 //! from the seed) on a pool of T threads instead of N identical runs on this thread, and
 //! prints the campaign's wall time and its closed-loop steps per second. `--hand-written`
-//! times the straight-line baseline of the same loop instead of the library's path.
+//! times the straight-line baseline of the same loop instead of the library's path, and
+//! `--structured` the straight-line loop that leaves the system's structural zeros out.
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -20,11 +22,13 @@ use std::time::Instant;
 use vs_benches::baseline::HandWrittenPaperA;
 use vs_benches::campaign::{RUN_HORIZON, STEPS_PER_RUN, run_campaign};
 use vs_benches::loops::paper_a_zoh_loop;
+use vs_benches::structured::StructuredPaperA;
 
 struct Options {
     runs: u64,
     threads: Option<usize>,
     hand_written: bool,
+    structured: bool,
 }
 
 fn parse() -> Result<Options, String> {
@@ -32,6 +36,7 @@ fn parse() -> Result<Options, String> {
         runs: 1,
         threads: None,
         hand_written: false,
+        structured: false,
     };
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
@@ -44,9 +49,10 @@ fn parse() -> Result<Options, String> {
             "--runs" => options.runs = value("--runs")?,
             "--threads" => options.threads = Some(value("--threads")? as usize),
             "--hand-written" => options.hand_written = true,
+            "--structured" => options.structured = true,
             other => {
                 return Err(format!(
-                    "unknown argument {other}; usage: --runs N [--threads T] [--hand-written]"
+                    "unknown argument {other}; usage: --runs N [--threads T] [--hand-written | --structured]"
                 ));
             }
         }
@@ -62,6 +68,19 @@ fn run(options: &Options) -> Result<String, String> {
     let runs = options.runs;
     let start = Instant::now();
     let (label, error) = match (options.threads, options.hand_written) {
+        _ if options.structured => {
+            if options.threads.is_some() || options.hand_written {
+                return Err("--structured excludes --threads and --hand-written".into());
+            }
+            let mut structured = StructuredPaperA::figure_3a().map_err(|e| e.to_string())?;
+            for _ in 0..runs {
+                if !structured.run(STEPS_PER_RUN) {
+                    return Err("the structured loop diverged".to_owned());
+                }
+            }
+            let error = structured.model_state()[1] - structured.plant_state()[1];
+            ("structured, final x_m2 − x_p2".to_owned(), error)
+        }
         (Some(threads), false) => {
             let worst = run_campaign(&base, runs, 7, threads).map_err(|e| e.to_string())?;
             (

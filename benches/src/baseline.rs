@@ -28,10 +28,10 @@ use vs_sim::scenarios::paper_a::{PaperAConfig, paper_a_design, printed_model, pr
 
 /// A step signal `before` for `t < time`, `after` from `time` on.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Step {
-    time: f64,
-    before: f64,
-    after: f64,
+pub(crate) struct Step {
+    pub(crate) time: f64,
+    pub(crate) before: f64,
+    pub(crate) after: f64,
 }
 
 impl Step {
@@ -48,29 +48,29 @@ impl Step {
 /// Paper A's loop of Fig. 3a as straight-line code.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HandWrittenPaperA {
-    h: f64,
-    phi_p: [[f64; 5]; 5],
-    gamma_p: [f64; 5],
-    psi_d_p: [f64; 5],
-    phi_m: [[f64; 5]; 5],
-    gamma_m: [f64; 5],
-    c: [f64; 5],
-    c_am: [f64; 5],
-    c_am_minus_ap: [f64; 5],
-    c_bm: f64,
-    g_inv: f64,
-    abs_c_abar: [f64; 5],
-    abs_cd_fbar: f64,
-    abs_c_bbar: f64,
-    eta: f64,
-    inv_one_minus_beta: f64,
-    gain_floor: f64,
-    model_input: Step,
-    plant_reference: Step,
-    step_index: u64,
-    plant_state: [f64; 5],
-    model_state: [f64; 5],
-    input: f64,
+    pub(crate) h: f64,
+    pub(crate) phi_p: [[f64; 5]; 5],
+    pub(crate) gamma_p: [f64; 5],
+    pub(crate) psi_d_p: [f64; 5],
+    pub(crate) phi_m: [[f64; 5]; 5],
+    pub(crate) gamma_m: [f64; 5],
+    pub(crate) c: [f64; 5],
+    pub(crate) c_am: [f64; 5],
+    pub(crate) c_am_minus_ap: [f64; 5],
+    pub(crate) c_bm: f64,
+    pub(crate) g_inv: f64,
+    pub(crate) abs_c_abar: [f64; 5],
+    pub(crate) abs_cd_fbar: f64,
+    pub(crate) abs_c_bbar: f64,
+    pub(crate) eta: f64,
+    pub(crate) inv_one_minus_beta: f64,
+    pub(crate) gain_floor: f64,
+    pub(crate) model_input: Step,
+    pub(crate) plant_reference: Step,
+    pub(crate) step_index: u64,
+    pub(crate) plant_state: [f64; 5],
+    pub(crate) model_state: [f64; 5],
+    pub(crate) input: f64,
 }
 
 /// A 1×n row times an n×m matrix, as a plain row.

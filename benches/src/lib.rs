@@ -1,6 +1,7 @@
 //! Shared set-ups for the criterion benchmarks of the workspace: paper A's closed loop in
 //! its library forms (exact ZOH as built by `vs_sim::scenarios::paper_a`, RK4, with an
-//! actuator backlash), a hand-written straight-line baseline of the same loop, a seeded
+//! actuator backlash), a hand-written straight-line baseline of the same loop (dense, and with the system's
+//! structural zeros left out), a seeded
 //! campaign of paper-A runs, and seeded random pairs (A, B) for the design benchmarks.
 //!
 //! Every set-up returns `vs_sim::SimError` rather than panicking, so benchmarks, examples
@@ -9,4 +10,5 @@
 pub mod baseline;
 pub mod campaign;
 pub mod loops;
+pub mod structured;
 pub mod systems;

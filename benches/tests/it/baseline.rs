@@ -5,6 +5,7 @@
 use vs_benches::baseline::HandWrittenPaperA;
 use vs_benches::campaign::STEPS_PER_RUN;
 use vs_benches::loops::paper_a_zoh_loop;
+use vs_benches::structured::StructuredPaperA;
 
 #[test]
 fn baseline_step_matches_the_library_step_over_the_whole_run() {
@@ -56,4 +57,53 @@ fn baseline_run_tracks_the_model_like_the_library() {
     let e_baseline = baseline.model_state()[1] - baseline.plant_state()[1];
     assert!(e_library.abs() < 1e-2 && e_baseline.abs() < 1e-2);
     assert!((e_library - e_baseline).abs() < 1e-3);
+}
+
+#[test]
+fn structured_step_matches_the_library_step_over_the_whole_run() {
+    // As for the dense baseline: from the library's state at every instant, one structured
+    // step lands on the library's next state. The structured code sums in another order and
+    // folds |C D| f̄ + η into one constant, so it agrees to rounding, not bit for bit; the
+    // tolerances are those of the dense comparison, for the same reasons.
+    let mut sim = paper_a_zoh_loop().unwrap();
+    let mut state = sim.start().unwrap();
+    let mut structured = StructuredPaperA::figure_3a().unwrap();
+    let dense = HandWrittenPaperA::figure_3a().unwrap();
+    let mut compared = 0;
+    let mut worst: f64 = 0.0;
+    for k in 0..STEPS_PER_RUN {
+        let xp: [f64; 5] = core::array::from_fn(|i| state.plant_state()[i]);
+        let xm: [f64; 5] = core::array::from_fn(|i| state.model_state()[i]);
+        let mut probe = dense;
+        probe.set_state(k, xp, xm);
+        let s = probe.sliding_variable();
+        structured.set_state(k, xp, xm);
+        assert!(structured.step());
+        sim.step(&mut state).unwrap();
+        if s.abs() < 1e-9 {
+            continue;
+        }
+        compared += 1;
+        let du = (structured.input() - state.actuator_output()[0]).abs();
+        assert!(du < 1e-9, "u differs by {du} at k = {k}");
+        for i in 0..5 {
+            let dx = (structured.plant_state()[i] - state.plant_state()[i]).abs();
+            let dm = (structured.model_state()[i] - state.model_state()[i]).abs();
+            worst = worst.max(dx).max(dm);
+        }
+    }
+    assert!(worst < 1e-10, "largest state difference {worst}");
+    assert!(compared > 19_000, "compared {compared} steps");
+}
+
+#[test]
+fn structured_loop_refuses_to_step_a_diverging_state() {
+    // A non-finite plant entry is reported by the step's single test on the state sums.
+    let mut structured = StructuredPaperA::figure_3a().unwrap();
+    structured.set_state(0, [0.0, f64::INFINITY, 0.0, 0.0, 0.0], [0.0; 5]);
+    assert!(!structured.step());
+    let mut structured = StructuredPaperA::figure_3a().unwrap();
+    structured.set_state(0, [0.0; 5], [0.0, 0.0, 0.0, 0.0, f64::NAN]);
+    assert!(!structured.step());
+    assert!(structured.run(100));
 }
