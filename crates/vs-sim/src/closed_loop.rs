@@ -340,7 +340,7 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
 
     /// The grid instant `t_k`: sensor, controller (at a sample instant, then its diagnostics
     /// into `diagnostics` if given), actuator. Updates v and u in `state`.
-    #[inline]
+    #[inline(always)]
     fn sample<const M: usize, const P: usize>(
         &mut self,
         state: &mut LoopState<NP, NM, M>,
@@ -386,7 +386,7 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
 
     /// Plant and model from `t_k` to `t_{k+1}` with u, r(t_k) and the disturbance d(t_k)
     /// held.
-    #[inline]
+    #[inline(always)]
     fn advance_blocks<const M: usize, const P: usize>(
         &self,
         state: &mut LoopState<NP, NM, M>,

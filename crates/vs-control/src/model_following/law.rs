@@ -262,7 +262,10 @@ impl<const N: usize, const M: usize, const Q: usize, const ND: usize> Controller
         self.sample_period
     }
 
-    #[inline]
+    // Always inlined: called once per loop step, where an out-of-line call (which the
+    // optimiser chose in the step benchmark) passes the measurement through memory and
+    // costs about as much as the law itself.
+    #[inline(always)]
     fn update(&mut self, measurement: &Self::Measurement) -> Self::Output {
         self.control_from(
             &measurement.model_state,
