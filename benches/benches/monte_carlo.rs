@@ -23,5 +23,11 @@ fn bench_campaign(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_campaign);
+// No plots: criterion's plotting backend needs a system font, and the figures are read from
+// the printed medians anyway.
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = bench_campaign
+}
 criterion_main!(benches);

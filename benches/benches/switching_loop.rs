@@ -129,11 +129,11 @@ fn bench_scenario(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(
-    benches,
-    bench_controller_step,
-    bench_paper_b_controller_step,
-    bench_closed_loop_step,
-    bench_scenario
-);
+// No plots: criterion's plotting backend needs a system font, and the figures are read from
+// the printed medians anyway.
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = bench_controller_step, bench_paper_b_controller_step, bench_closed_loop_step, bench_scenario
+}
 criterion_main!(benches);
