@@ -50,20 +50,20 @@ pub(super) fn assigned_poles(
     }
     let scale = poles.iter().map(|p| p.norm()).fold(1.0_f64, f64::max);
     let limit = options.tolerance * scale;
-    let mut used = vec![false; poles.len()];
+    // Each request with a flag: consumed by an uncontrollable mode.
+    let mut requests: Vec<(Complex64, bool)> = poles.iter().map(|&p| (p, false)).collect();
     for &mode in modes {
-        let nearest = poles
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| !used[*k])
-            .map(|(k, p)| (k, (p - mode).norm()))
-            .min_by(|x, y| x.1.total_cmp(&y.1));
+        let nearest = requests
+            .iter_mut()
+            .filter(|(_, used)| !*used)
+            .map(|(p, used)| ((*p - mode).norm(), *p, used))
+            .min_by(|x, y| x.0.total_cmp(&y.0));
         match nearest {
-            Some((k, d)) if d <= limit => used[k] = true,
-            Some((k, _)) => {
+            Some((d, _, used)) if d <= limit => *used = true,
+            Some((_, nearest_request, _)) => {
                 return Err(DesignError::UncontrollableModeMoved {
                     mode,
-                    nearest_request: poles[k],
+                    nearest_request,
                 });
             }
             // Unreachable: there are n ≥ number of modes requests.
@@ -76,11 +76,10 @@ pub(super) fn assigned_poles(
             }
         }
     }
-    let assigned: Vec<Complex64> = poles
+    let assigned: Vec<Complex64> = requests
         .iter()
-        .zip(&used)
-        .filter(|(_, u)| !**u)
-        .map(|(p, _)| *p)
+        .filter(|(_, used)| !used)
+        .map(|&(p, _)| p)
         .collect();
     // Consuming a mode must not leave half of a conjugate pair behind.
     pair_up(&assigned)?;

@@ -50,31 +50,34 @@ pub(crate) fn check_request(poles: &[Complex64]) -> Result<(), DesignError> {
 /// positive imaginary part to the nearest unused pole with negative imaginary part.
 pub(crate) fn pair_up(poles: &[Complex64]) -> Result<Vec<Slot>, DesignError> {
     let mut slots = Vec::with_capacity(poles.len());
-    let negatives: Vec<Complex64> = poles.iter().copied().filter(|p| p.im < 0.0).collect();
-    let mut used = vec![false; negatives.len()];
+    // The members with negative imaginary part, each with a flag: already matched.
+    let mut negatives: Vec<(Complex64, bool)> = poles
+        .iter()
+        .filter(|p| p.im < 0.0)
+        .map(|&p| (p, false))
+        .collect();
     for &p in poles {
         if p.im == 0.0 {
             slots.push(Slot::Real(p.re));
         } else if p.im > 0.0 {
             let limit = CONJUGATE_TOLERANCE * p.norm().max(1.0);
             let best = negatives
-                .iter()
-                .enumerate()
-                .filter(|(k, _)| !used[*k])
-                .map(|(k, q)| (k, (q - p.conj()).norm()))
-                .filter(|&(_, d)| d <= limit)
-                .min_by(|x, y| x.1.total_cmp(&y.1));
+                .iter_mut()
+                .filter(|(_, used)| !*used)
+                .map(|(q, used)| ((*q - p.conj()).norm(), used))
+                .filter(|&(d, _)| d <= limit)
+                .min_by(|x, y| x.0.total_cmp(&y.0));
             match best {
-                Some((k, _)) => {
-                    used[k] = true;
+                Some((_, used)) => {
+                    *used = true;
                     slots.push(Slot::Pair(p));
                 }
                 None => return Err(DesignError::MissingConjugate { pole: p }),
             }
         }
     }
-    if let Some(k) = used.iter().position(|u| !u) {
-        return Err(DesignError::MissingConjugate { pole: negatives[k] });
+    if let Some(&(pole, _)) = negatives.iter().find(|(_, used)| !used) {
+        return Err(DesignError::MissingConjugate { pole });
     }
     Ok(slots)
 }

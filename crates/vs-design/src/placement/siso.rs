@@ -54,11 +54,13 @@ pub(super) fn controller_hessenberg(
     let mut scales: Vec<f64> = (0..n.saturating_sub(1)).map(|k| h[(k + 1, k)]).collect();
     scales.push(beta);
     let mut e_n = vec![0.0; n];
-    e_n[n - 1] = 1.0;
+    if let Some(last) = e_n.last_mut() {
+        *last = 1.0;
+    }
     let k_h = row_times_polynomial(e_n, h.as_ref(), slots, &scales);
     // K = k̃ Qᵀ.
     let k: Vec<f64> = (0..n)
-        .map(|j| (0..n).map(|i| k_h[i] * q[(j, i)]).sum())
+        .map(|j| k_h.iter().enumerate().map(|(i, k)| k * q[(j, i)]).sum())
         .collect();
     finish(k, Some(hessenberg_controllability_condition(&h, beta)?))
 }
@@ -75,7 +77,9 @@ pub(super) fn controllability_condition(
 
 fn hessenberg_controllability_condition(h: &Mat<f64>, beta: f64) -> Result<f64, DesignError> {
     let mut c0 = vec![0.0; h.nrows()];
-    c0[0] = beta;
+    if let Some(first) = c0.first_mut() {
+        *first = beta;
+    }
     condition(krylov(h.as_ref(), c0).as_ref())
 }
 
@@ -109,8 +113,12 @@ fn finish(k: Vec<f64>, controllability_condition: Option<f64>) -> Result<Partial
             limit: f64::MAX,
         });
     }
+    let mut gain = Mat::zeros(1, k.len());
+    for (j, &value) in k.iter().enumerate() {
+        gain[(0, j)] = value;
+    }
     Ok(PartialGain {
-        gain: Mat::from_fn(1, k.len(), |_, j| k[j]),
+        gain,
         controllability_condition,
         sweeps: 0,
     })
@@ -122,11 +130,11 @@ fn krylov(a: MatRef<'_, f64>, c: Vec<f64>) -> Mat<f64> {
     let mut out = Mat::<f64>::zeros(n, n);
     let mut col = c;
     for k in 0..n {
-        for i in 0..n {
-            out[(i, k)] = col[i];
+        for (i, &value) in col.iter().enumerate() {
+            out[(i, k)] = value;
         }
         col = (0..n)
-            .map(|i| (0..n).map(|j| a[(i, j)] * col[j]).sum())
+            .map(|i| col.iter().enumerate().map(|(j, c)| a[(i, j)] * c).sum())
             .collect();
     }
     out
@@ -165,8 +173,11 @@ fn row_times_polynomial(
                 let rm = row_times(&r, m);
                 let rmm = row_times(&rm, m);
                 let (two_re, abs2) = (2.0 * lambda.re, lambda.norm_sqr());
-                r = (0..r.len())
-                    .map(|i| rmm[i] - two_re * rm[i] + abs2 * r[i])
+                r = rmm
+                    .iter()
+                    .zip(&rm)
+                    .zip(&r)
+                    .map(|((x2, x1), x0)| x2 - two_re * x1 + abs2 * x0)
                     .collect();
                 divide(&mut r);
                 divide(&mut r);
@@ -178,7 +189,7 @@ fn row_times_polynomial(
 
 fn row_times(r: &[f64], m: MatRef<'_, f64>) -> Vec<f64> {
     (0..m.ncols())
-        .map(|j| (0..m.nrows()).map(|i| r[i] * m[(i, j)]).sum())
+        .map(|j| r.iter().enumerate().map(|(i, x)| x * m[(i, j)]).sum())
         .collect()
 }
 
@@ -186,11 +197,14 @@ fn row_times(r: &[f64], m: MatRef<'_, f64>) -> Vec<f64> {
 fn householder(x: &[f64]) -> (Vec<f64>, f64) {
     let norm = x.iter().map(|v| v * v).sum::<f64>().sqrt();
     let mut v = x.to_vec();
+    let Some(first) = v.first_mut() else {
+        return (v, 0.0);
+    };
     if norm == 0.0 {
         return (v, 0.0);
     }
-    let alpha = if x[0] >= 0.0 { -norm } else { norm };
-    v[0] -= alpha;
+    let alpha = if *first >= 0.0 { -norm } else { norm };
+    *first -= alpha;
     (v, alpha)
 }
 
@@ -204,17 +218,25 @@ fn reflect_both_sides(h: &mut Mat<f64>, q: &mut Mat<f64>, v: &[f64], offset: usi
     let tau = 2.0 / vtv;
     // Rows: H ← P H.
     for j in 0..n {
-        let dot: f64 = (0..v.len()).map(|i| v[i] * h[(offset + i, j)]).sum();
-        for i in 0..v.len() {
-            h[(offset + i, j)] -= tau * dot * v[i];
+        let dot: f64 = v
+            .iter()
+            .enumerate()
+            .map(|(i, vi)| vi * h[(offset + i, j)])
+            .sum();
+        for (i, vi) in v.iter().enumerate() {
+            h[(offset + i, j)] -= tau * dot * vi;
         }
     }
     // Columns: H ← H P, Q ← Q P.
     for mat in [h, q] {
         for i in 0..n {
-            let dot: f64 = (0..v.len()).map(|j| mat[(i, offset + j)] * v[j]).sum();
-            for j in 0..v.len() {
-                mat[(i, offset + j)] -= tau * dot * v[j];
+            let dot: f64 = v
+                .iter()
+                .enumerate()
+                .map(|(j, vj)| mat[(i, offset + j)] * vj)
+                .sum();
+            for (j, vj) in v.iter().enumerate() {
+                mat[(i, offset + j)] -= tau * dot * vj;
             }
         }
     }
