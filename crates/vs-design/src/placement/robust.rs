@@ -529,3 +529,91 @@ fn replace_columns(
         Par::Seq,
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A well-conditioned 6×6 test matrix with deterministic entries in [−1, 1) plus 3 I.
+    fn test_matrix(seed: usize) -> Mat<f64> {
+        Mat::from_fn(6, 6, |i, j| {
+            let r = ((i * 7 + j * 13 + seed * 5) % 11) as f64 / 5.5 - 1.0;
+            if i == j { r + 3.0 } else { r }
+        })
+    }
+
+    fn layout() -> Vec<Eigenvector> {
+        let empty = || Basis::Real(Mat::zeros(6, 0));
+        vec![
+            Eigenvector {
+                slot: Slot::Real(-1.0),
+                column: 0,
+                basis: empty(),
+            },
+            Eigenvector {
+                slot: Slot::Pair(Complex64::new(-1.0, 2.0)),
+                column: 1,
+                basis: empty(),
+            },
+            Eigenvector {
+                slot: Slot::Real(-3.0),
+                column: 3,
+                basis: empty(),
+            },
+            Eigenvector {
+                slot: Slot::Pair(Complex64::new(-2.0, 1.0)),
+                column: 4,
+                basis: empty(),
+            },
+        ]
+    }
+
+    #[test]
+    fn woodbury_updates_match_a_fresh_inverse_and_determinant() {
+        let mut x = test_matrix(0);
+        let (mut inv, mut log_det) = factor(x.as_ref());
+        let mut work = Workspace {
+            z: Mat::zeros(6, 2),
+            delta: Mat::zeros(6, 2),
+            rows: Mat::zeros(2, 6),
+        };
+        // A rank-two change of columns 1, 2, then a rank-one change of column 4.
+        let new = test_matrix(3);
+        for (c, width) in [(1, 2), (4, 1)] {
+            for w in 0..width {
+                for i in 0..6 {
+                    work.delta[(i, w)] = new[(i, c + w)] - x[(i, c + w)];
+                    x[(i, c + w)] = new[(i, c + w)];
+                }
+            }
+            let before = log_det;
+            replace_columns(&mut inv, &mut log_det, x.as_ref(), c, width, &mut work);
+            // The update path (not the refactoring fallback) is the one under test.
+            assert!(factor(x.as_ref()).1 - before > UPDATE_PIVOT.ln() + 1.0);
+        }
+        let (fresh, fresh_log_det) = factor(x.as_ref());
+        let (Some(inv), Some(fresh)) = (inv, fresh) else {
+            panic!("singular test matrix");
+        };
+        // Both inverses of a matrix with condition ~10: agreement to rounding.
+        assert!((&inv - &fresh).norm_l2() <= 1e-12 * fresh.norm_l2());
+        assert!((&x * &inv - Mat::<f64>::identity(6, 6)).norm_l2() <= 1e-12);
+        assert!((log_det - fresh_log_det).abs() <= 1e-12);
+    }
+
+    #[test]
+    fn frobenius_figure_is_that_of_the_complex_matrix_and_bounds_cond2() {
+        use faer::linalg::solvers::DenseSolveCore;
+        let x_r = test_matrix(1);
+        let vectors = layout();
+        let (inv, _) = factor(x_r.as_ref());
+        let figure = frobenius_condition(x_r.as_ref(), inv.as_ref(), &vectors);
+        // Independently: ‖X‖_F ‖X⁻¹‖_F of the complex X = X_r T, inverted in complex arithmetic.
+        let x = complex_form(x_r.as_ref(), &vectors);
+        let x_inv = x.partial_piv_lu().inverse();
+        let expected = x.norm_l2() * x_inv.norm_l2();
+        assert!((figure - expected).abs() <= 1e-12 * expected);
+        let cond2 = complex_condition(x.as_ref()).unwrap_or(f64::INFINITY);
+        assert!(cond2 <= figure && figure <= 6.0 * cond2);
+    }
+}
