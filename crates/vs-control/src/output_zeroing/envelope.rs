@@ -23,8 +23,19 @@
 //! respectively; while on `F_desc`, I, L and T are at most the highest of `P_bl`, `P_tl`,
 //! `P_tr` (the lines of a vertex extended beyond its own corner would otherwise count).
 //! Between consecutive corner-range ends the active set is fixed and
-//! L, U are nondecreasing (every branch's slope exceeds its slope uncertainty), so the
-//! inverses below are found region by region by bisection. Choosing v with `L(v) ≥ ū`
+//! L, U are nondecreasing (every branch's slope exceeds its slope uncertainty).
+//!
+//! Everything above depends on the box only, so it is tabulated once, at construction: the
+//! corner ranges, the regions of each side with their active branches, and the vertex lines
+//! with their floors and ceilings. With the rounding margin `16 ε (C + S |v|)` (C, S the
+//! largest intercept and slope magnitudes of a branch's lines) every line of a branch is,
+//! on each half-line `v ≤ 0`, `v ≥ 0`, again a line, so the set where a region's envelope
+//! meets a level is an intersection (commands: every branch, every line) or a union (sensor
+//! slices: some branch, some line) of intervals whose ends are `(level − intercept)/slope`.
+//! The inverses are these closed forms, region by region; no search runs at a sample.
+//! Rounding is put on the safe side: a command is confirmed by evaluating the envelope at
+//! it (and moved by a few rounding steps toward the feasible side if the evaluation
+//! disagrees), and a slice end is moved outward by its rounding scale. Choosing v with `L(v) ≥ ū`
 //! guarantees `u ≥ ū` whatever the parameters and the state of the loop: this is the
 //! "branch the actuator output is guaranteed to be on" of law (10), with the margins (9)
 //! carried by the vertex lines (derivation: `docs/derivations/paper-b-control-laws.md`, section 5).
@@ -34,10 +45,16 @@ use vs_plant::nonlinear::{Branch, HysteresisCoefficients, Parameter, ParameterBo
 
 use crate::ControlError;
 
-/// Bisection steps per region: 2⁻¹⁰⁰ of the bracket is below the resolution of f64.
-const BISECTION_STEPS: usize = 100;
-/// Doublings of an unbounded bracket before giving up.
-const BRACKET_DOUBLINGS: usize = 80;
+/// Relative rounding margin of the envelopes: at v the vertex lines of a branch are widened
+/// by `MARGIN (C + S |v|)`, C and S the largest intercept and slope magnitudes of the lines.
+const MARGIN: f64 = 16.0 * f64::EPSILON;
+/// Distance (relative, at least absolute for |v| < 1) kept from a region end by the
+/// inverses, so that the pointwise envelope at the returned point (which looks `1e-12`
+/// either side) uses that region's branches only.
+const REGION_CLEARANCE: f64 = 1e-10;
+/// Corrections of a closed-form inverse that the evaluated envelope does not confirm (it
+/// is confirmed at once in practice; each correction doubles the step).
+const CORRECTIONS: usize = 8;
 
 /// Which boundary an envelope bounds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -46,11 +63,62 @@ enum Side {
     Descending,
 }
 
+/// Which way an inverse compares the envelope with its target.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Goal {
+    /// The smallest v with envelope(v) ≥ target.
+    AtLeast,
+    /// The largest v with envelope(v) ≤ target.
+    AtMost,
+}
+
 /// The range of one corner abscissa over the box.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Range {
     lo: f64,
     hi: f64,
+}
+
+/// An interval `[lo, hi]` of inputs, empty when `lo > hi` (or NaN).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Interval {
+    lo: f64,
+    hi: f64,
+}
+
+impl Interval {
+    fn is_empty(&self) -> bool {
+        self.lo > self.hi || self.lo.is_nan() || self.hi.is_nan()
+    }
+
+    fn meet(self, other: Interval) -> Interval {
+        Interval {
+            lo: self.lo.max(other.lo),
+            hi: self.hi.min(other.hi),
+        }
+    }
+}
+
+/// One region between consecutive corner-range ends of one side, with the branches that
+/// may be on the boundary inside it, computed once at design time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Region {
+    /// The region's ends (the outer ones infinite).
+    start: f64,
+    end: f64,
+    /// The part kept clear of the ends by [`REGION_CLEARANCE`] (empty for a sliver).
+    interior: Interval,
+    /// Whether each branch (order of `Branch::ALL`) may be on the boundary inside.
+    active: [bool; 6],
+    /// Largest intercept magnitude, largest slope magnitude and least positive slope of the
+    /// active branches' vertex lines: the scale of the rounding of an inverse.
+    intercept_scale: f64,
+    slope_scale: f64,
+    least_slope: f64,
+    /// Whether the envelope is nondecreasing on the region with its margin (every active
+    /// line rises by more than the margin's slope): then a region that does not meet the
+    /// level at its easy end is skipped after one evaluation.
+    monotone: bool,
 }
 
 /// The guaranteed envelopes `L ≤ F_asc,p`, `U ≥ F_desc,p` of an uncertain hysteresis.
@@ -64,6 +132,9 @@ pub struct HysteresisEnvelope {
     /// Sorted ends of the corner ranges relevant to each side.
     ascending_breaks: [f64; 6],
     descending_breaks: [f64; 6],
+    /// The seven regions of each side, left to right.
+    ascending_regions: [Region; 7],
+    descending_regions: [Region; 7],
     /// The branch lines at the vertices of each branch's parameters, in the order of
     /// `Branch::ALL` (R, L, T, B, S, I).
     lines: [VertexLines; 6],
@@ -86,6 +157,9 @@ struct VertexLines {
     slope: [f64; MAX_VERTICES],
     intercept: [f64; MAX_VERTICES],
     len: usize,
+    /// `max_k |intercept_k|` and `max_k |slope_k|`, the scales of the rounding margin.
+    intercept_scale: f64,
+    slope_scale: f64,
 }
 
 impl VertexLines {
@@ -103,6 +177,8 @@ impl VertexLines {
             slope: [0.0; MAX_VERTICES],
             intercept: [0.0; MAX_VERTICES],
             len: 1 << which.len(),
+            intercept_scale: 0.0,
+            slope_scale: 0.0,
         };
         let slots = lines.slope.iter_mut().zip(lines.intercept.iter_mut());
         for (vertex, (slope, intercept)) in slots.enumerate().take(lines.len) {
@@ -114,27 +190,101 @@ impl VertexLines {
             *slope = k.get(slope_of);
             *intercept = k.branch_value(branch, 0.0);
         }
+        let (intercept_scale, slope_scale) = lines
+            .iter()
+            .fold((0.0_f64, 0.0_f64), |(c, s), (slope, intercept)| {
+                (c.max(intercept.abs()), s.max(slope.abs()))
+            });
+        lines.intercept_scale = intercept_scale;
+        lines.slope_scale = slope_scale;
         lines
     }
 
-    /// `(min, max)` of the lines at v, widened by a rounding margin of `16 ε` relative.
+    /// The `(slope, intercept)` pairs.
+    fn iter(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.slope
+            .iter()
+            .copied()
+            .zip(self.intercept.iter().copied())
+            .take(self.len)
+    }
+
+    /// The rounding margin `MARGIN (C + S |v|)` at v.
+    #[inline]
+    fn margin(&self, v: f64) -> f64 {
+        MARGIN * (self.intercept_scale + self.slope_scale * v.abs())
+    }
+
+    /// `(min, max)` of the lines at v, widened by the rounding margin.
     #[inline]
     fn range(&self, v: f64) -> (f64, f64) {
         let mut lo = f64::INFINITY;
         let mut hi = f64::NEG_INFINITY;
-        let mut scale = 0.0_f64;
-        // Invariant: `len ≤ MAX_VERTICES`, by `VertexLines::new` (at most five parameters,
-        // 2⁵ vertices).
-        #[allow(clippy::indexing_slicing)]
-        let (slopes, intercepts) = (&self.slope[..self.len], &self.intercept[..self.len]);
-        for (&slope, &intercept) in slopes.iter().zip(intercepts) {
+        for (slope, intercept) in self.iter() {
             let value = slope * v + intercept;
             lo = lo.min(value);
             hi = hi.max(value);
-            scale = scale.max(intercept.abs() + (slope * v).abs());
         }
-        let margin = 16.0 * f64::EPSILON * scale;
+        let margin = self.margin(v);
         (lo - margin, hi + margin)
+    }
+
+    /// The inputs of `within` at which line `(slope, intercept)`, moved by the margin to
+    /// the safe side of `side`, compares with `target` as `goal` asks. On each half-line
+    /// `v ≤ 0`, `v ≥ 0` the moved line is again a line, so the set is an interval there;
+    /// `half` picks the half (`-1.0` or `1.0`).
+    #[inline]
+    fn line_set(
+        &self,
+        (slope, intercept): (f64, f64),
+        side: Side,
+        goal: Goal,
+        target: f64,
+        half: f64,
+        within: Interval,
+    ) -> Interval {
+        let toward = match side {
+            Side::Ascending => -1.0,
+            Side::Descending => 1.0,
+        };
+        // value(v) = slope v + intercept + toward MARGIN (C + S half v) on the half.
+        let sigma = slope + toward * half * MARGIN * self.slope_scale;
+        let rho = intercept + toward * MARGIN * self.intercept_scale;
+        // goal as `a v ≥ r`.
+        let (a, r) = match goal {
+            Goal::AtLeast => (sigma, target - rho),
+            Goal::AtMost => (-sigma, rho - target),
+        };
+        let half_line = if half < 0.0 {
+            Interval {
+                lo: f64::NEG_INFINITY,
+                hi: 0.0,
+            }
+        } else {
+            Interval {
+                lo: 0.0,
+                hi: f64::INFINITY,
+            }
+        };
+        let solution = if a > 0.0 {
+            Interval {
+                lo: r / a,
+                hi: f64::INFINITY,
+            }
+        } else if a < 0.0 {
+            Interval {
+                lo: f64::NEG_INFINITY,
+                hi: r / a,
+            }
+        } else if r <= 0.0 {
+            half_line
+        } else {
+            Interval {
+                lo: f64::INFINITY,
+                hi: f64::NEG_INFINITY,
+            }
+        };
+        within.meet(half_line).meet(solution)
     }
 }
 
@@ -183,6 +333,20 @@ fn sorted(values: [f64; 6]) -> [f64; 6] {
     v
 }
 
+/// The clearance kept from a region end at `v`.
+fn clearance(v: f64) -> f64 {
+    REGION_CLEARANCE * v.abs().max(1.0)
+}
+
+fn interior(a: f64, z: f64) -> f64 {
+    match (a.is_finite(), z.is_finite()) {
+        (true, true) => 0.5 * (a + z),
+        (false, true) => z - 1.0,
+        (true, false) => a + 1.0,
+        (false, false) => 0.0,
+    }
+}
+
 impl HysteresisEnvelope {
     /// The envelopes of `parameters`. `role` and `channel` only label the error.
     ///
@@ -213,7 +377,17 @@ impl HysteresisEnvelope {
             .coefficients()
             .ok_or_else(unsupported)?;
         let lines = Branch::ALL.map(|b| VertexLines::new(&parameters, nominal, b));
-        Ok(Self {
+        let blank = Region {
+            start: 0.0,
+            end: 0.0,
+            interior: Interval { lo: 0.0, hi: 0.0 },
+            active: [false; 6],
+            intercept_scale: 0.0,
+            slope_scale: 0.0,
+            least_slope: 0.0,
+            monotone: false,
+        };
+        let mut envelope = Self {
             parameters,
             bottom_left: bl,
             bottom_right: br,
@@ -221,6 +395,8 @@ impl HysteresisEnvelope {
             top_left: tl,
             ascending_breaks: sorted([bl.lo, bl.hi, br.lo, br.hi, tr.lo, tr.hi]),
             descending_breaks: sorted([bl.lo, bl.hi, tl.lo, tl.hi, tr.lo, tr.hi]),
+            ascending_regions: [blank; 7],
+            descending_regions: [blank; 7],
             lines,
             // On the ascending boundary B starts at P_bl, R at P_br, S at P_tr (nondecreasing):
             // their values while active are at least the lowest of those corners. On the
@@ -241,6 +417,61 @@ impl HysteresisEnvelope {
                 f64::INFINITY,
                 bl_u.hi,
             ],
+        };
+        envelope.ascending_regions = envelope.tabulate(Side::Ascending);
+        envelope.descending_regions = envelope.tabulate(Side::Descending);
+        Ok(envelope)
+    }
+
+    /// The regions of `side` with their active branches and rounding scales.
+    fn tabulate(&self, side: Side) -> [Region; 7] {
+        let [b0, b1, b2, b3, b4, b5] = match side {
+            Side::Ascending => self.ascending_breaks,
+            Side::Descending => self.descending_breaks,
+        };
+        let ends = [
+            (f64::NEG_INFINITY, b0),
+            (b0, b1),
+            (b1, b2),
+            (b2, b3),
+            (b3, b4),
+            (b4, b5),
+            (b5, f64::INFINITY),
+        ];
+        ends.map(|(start, end)| {
+            let active = self.active_mask(side, interior(start, end));
+            let mut region = Region {
+                start,
+                end,
+                interior: Interval {
+                    lo: if start.is_finite() {
+                        start + clearance(start)
+                    } else {
+                        start
+                    },
+                    hi: if end.is_finite() {
+                        end - clearance(end)
+                    } else {
+                        end
+                    },
+                },
+                active,
+                intercept_scale: 0.0,
+                slope_scale: 0.0,
+                least_slope: f64::INFINITY,
+                monotone: true,
+            };
+            for (lines, _) in self.lines.iter().zip(active).filter(|(_, on)| *on) {
+                region.intercept_scale = region.intercept_scale.max(lines.intercept_scale);
+                region.slope_scale = region.slope_scale.max(lines.slope_scale);
+                for (slope, _) in lines.iter() {
+                    if slope > 0.0 {
+                        region.least_slope = region.least_slope.min(slope);
+                    }
+                    region.monotone &= slope >= 2.0 * MARGIN * lines.slope_scale;
+                }
+            }
+            region
         })
     }
 
@@ -261,16 +492,17 @@ impl HysteresisEnvelope {
         .map(|r| (r.lo, r.hi))
     }
 
-    /// Whether branch `b` of `side` may be on the boundary at some v of the open region
-    /// `(a, z)` between consecutive breaks (the region is identified by a point inside it).
-    fn active(&self, side: Side, branch: Branch, v: f64) -> bool {
+    /// Whether each branch of `side` (order of `Branch::ALL`) may be on the boundary at some
+    /// v of the open region between consecutive breaks that contains `probe`.
+    fn active_mask(&self, side: Side, probe: f64) -> [bool; 6] {
         let (bl, br, tr, tl) = (
             self.bottom_left,
             self.bottom_right,
             self.top_right,
             self.top_left,
         );
-        match (side, branch) {
+        let v = probe;
+        Branch::ALL.map(|branch| match (side, branch) {
             (_, Branch::Inferior) => v <= bl.hi,
             (_, Branch::Superior) => v >= tr.lo,
             (Side::Ascending, Branch::Bottom) => v >= bl.lo && v <= br.hi,
@@ -278,52 +510,38 @@ impl HysteresisEnvelope {
             (Side::Descending, Branch::Left) => v >= bl.lo && v <= tl.hi,
             (Side::Descending, Branch::Top) => v >= tl.lo && v <= tr.hi,
             _ => false,
-        }
+        })
     }
 
-    /// The vertex lines, floor and ceiling of `branch` (stored in the order of `Branch::ALL`).
-    #[inline]
-    fn branch_bounds(&self, branch: Branch) -> (&VertexLines, f64, f64) {
-        let (lines, floors, ceilings) = (&self.lines, &self.floors, &self.ceilings);
-        match branch {
-            Branch::Right => (&lines[0], floors[0], ceilings[0]),
-            Branch::Left => (&lines[1], floors[1], ceilings[1]),
-            Branch::Top => (&lines[2], floors[2], ceilings[2]),
-            Branch::Bottom => (&lines[3], floors[3], ceilings[3]),
-            Branch::Superior => (&lines[4], floors[4], ceilings[4]),
-            Branch::Inferior => (&lines[5], floors[5], ceilings[5]),
-        }
-    }
-
-    /// The envelope of `side` at `v`, with the active set of the region containing `probe`.
-    fn envelope_in(&self, side: Side, probe: f64, v: f64) -> f64 {
-        let branches: [Branch; 4] = match side {
-            Side::Ascending => [
-                Branch::Inferior,
-                Branch::Bottom,
-                Branch::Right,
-                Branch::Superior,
-            ],
-            Side::Descending => [
-                Branch::Inferior,
-                Branch::Left,
-                Branch::Top,
-                Branch::Superior,
-            ],
+    /// The active branches' lines with their floor (ascending side) or ceiling.
+    fn active_branches<'a>(
+        &'a self,
+        side: Side,
+        active: &'a [bool; 6],
+    ) -> impl Iterator<Item = (&'a VertexLines, f64)> + 'a {
+        let clamps = match side {
+            Side::Ascending => &self.floors,
+            Side::Descending => &self.ceilings,
         };
+        self.lines
+            .iter()
+            .zip(clamps.iter().copied())
+            .zip(active.iter())
+            .filter(|(_, on)| **on)
+            .map(|(pair, _)| pair)
+    }
+
+    /// The envelope of `side` at `v` with the active branches `active`.
+    fn envelope_with(&self, side: Side, active: &[bool; 6], v: f64) -> f64 {
         let mut value = match side {
             Side::Ascending => f64::INFINITY,
             Side::Descending => f64::NEG_INFINITY,
         };
-        for b in branches {
-            if !self.active(side, b, probe) {
-                continue;
-            }
-            let (lines, floor, ceiling) = self.branch_bounds(b);
+        for (lines, clamp) in self.active_branches(side, active) {
             let (lo, hi) = lines.range(v);
             value = match side {
-                Side::Ascending => value.min(lo.max(floor)),
-                Side::Descending => value.max(hi.min(ceiling)),
+                Side::Ascending => value.min(lo.max(clamp)),
+                Side::Descending => value.max(hi.min(clamp)),
             };
         }
         value
@@ -343,8 +561,8 @@ impl HysteresisEnvelope {
     fn pointwise(&self, side: Side, v: f64) -> f64 {
         let eps = 1e-12 * v.abs().max(1.0);
         let (a, b) = (
-            self.envelope_in(side, v - eps, v),
-            self.envelope_in(side, v + eps, v),
+            self.envelope_with(side, &self.active_mask(side, v - eps), v),
+            self.envelope_with(side, &self.active_mask(side, v + eps), v),
         );
         match side {
             Side::Ascending => a.min(b),
@@ -352,95 +570,217 @@ impl HysteresisEnvelope {
         }
     }
 
-    fn regions(&self, side: Side) -> [(f64, f64); 7] {
-        let b = match side {
-            Side::Ascending => self.ascending_breaks,
-            Side::Descending => self.descending_breaks,
+    fn regions(&self, side: Side) -> &[Region; 7] {
+        match side {
+            Side::Ascending => &self.ascending_regions,
+            Side::Descending => &self.descending_regions,
+        }
+    }
+
+    /// Whether `goal` asks for a point where *every* active branch meets the target
+    /// (the envelope is a min of branches on the ascending side, a max on the descending
+    /// one): the inverses of the commands. Otherwise one branch and one line suffice: the
+    /// ends of a sensor slice.
+    fn every_branch(side: Side, goal: Goal) -> bool {
+        matches!(
+            (side, goal),
+            (Side::Ascending, Goal::AtLeast) | (Side::Descending, Goal::AtMost)
+        )
+    }
+
+    /// The exact extreme point (smallest for `AtLeast`, largest for `AtMost`) of the inputs
+    /// of `within` at which the envelope of `region` meets `target`, from the vertex lines:
+    /// with the margin the envelope is, on each half-line, a min/max of clamped lines, so
+    /// the set is an intersection (or a union) of intervals, each in closed form.
+    fn solve(
+        &self,
+        side: Side,
+        goal: Goal,
+        region: &Region,
+        target: f64,
+        within: Interval,
+    ) -> Option<f64> {
+        let halves = match goal {
+            Goal::AtLeast => [-1.0, 1.0],
+            Goal::AtMost => [1.0, -1.0],
         };
-        [
-            (f64::NEG_INFINITY, b[0]),
-            (b[0], b[1]),
-            (b[1], b[2]),
-            (b[2], b[3]),
-            (b[3], b[4]),
-            (b[4], b[5]),
-            (b[5], f64::INFINITY),
-        ]
+        let pick = |set: Interval| match goal {
+            Goal::AtLeast => set.lo,
+            Goal::AtMost => set.hi,
+        };
+        if Self::every_branch(side, goal) {
+            for half in halves {
+                let mut set = within;
+                for (lines, clamp) in self.active_branches(side, &region.active) {
+                    // A clamp on the target's side satisfies the branch everywhere.
+                    let exempt = match goal {
+                        Goal::AtLeast => clamp >= target,
+                        Goal::AtMost => clamp <= target,
+                    };
+                    if exempt {
+                        continue;
+                    }
+                    for line in lines.iter() {
+                        set = set.meet(lines.line_set(line, side, goal, target, half, within));
+                    }
+                }
+                if !set.is_empty() {
+                    let v = pick(set);
+                    return v.is_finite().then_some(v);
+                }
+            }
+            None
+        } else {
+            let mut best: Option<f64> = None;
+            for (lines, clamp) in self.active_branches(side, &region.active) {
+                // The clamp must let the branch reach the target.
+                let reachable = match goal {
+                    Goal::AtLeast => clamp >= target,
+                    Goal::AtMost => clamp <= target,
+                };
+                if !reachable {
+                    continue;
+                }
+                for line in lines.iter() {
+                    for half in halves {
+                        let set = lines.line_set(line, side, goal, target, half, within);
+                        if set.is_empty() {
+                            continue;
+                        }
+                        let v = pick(set);
+                        best = Some(match (best, goal) {
+                            (None, _) => v,
+                            (Some(b), Goal::AtLeast) => b.min(v),
+                            (Some(b), Goal::AtMost) => b.max(v),
+                        });
+                    }
+                }
+            }
+            best.filter(|v| v.is_finite())
+        }
+    }
+
+    /// The rounding scale of a closed-form inverse at v for `target` in `region`: the error
+    /// of `(target − intercept)/slope` and of the margin, in input units.
+    fn rounding(region: &Region, target: f64, v: f64) -> f64 {
+        let output_scale = target.abs() + region.intercept_scale + region.slope_scale * v.abs();
+        let slope = if region.least_slope.is_finite() {
+            region.least_slope
+        } else {
+            1.0
+        };
+        4.0 * f64::EPSILON * (v.abs() + output_scale / slope)
+    }
+
+    /// False only when the region certainly cannot meet the goal: it is monotone and the
+    /// goal fails at the end of `within` where it is easiest (the right end for `AtLeast`).
+    fn may_meet(
+        &self,
+        goal: Goal,
+        region: &Region,
+        within: Interval,
+        meets: impl Fn(f64) -> bool,
+    ) -> bool {
+        let easy = match goal {
+            Goal::AtLeast => within.hi,
+            Goal::AtMost => within.lo,
+        };
+        !region.monotone || !easy.is_finite() || within.is_empty() || meets(easy)
+    }
+
+    /// A command inverse: the closed form in the region's interior, then confirmed by the
+    /// evaluated envelope (moved toward the feasible side by a few rounding steps if the
+    /// evaluation disagrees), so the returned point always satisfies the goal as evaluated.
+    fn command_in(&self, side: Side, goal: Goal, region: &Region, target: f64) -> Option<f64> {
+        let meets = |v: f64| {
+            let value = self.envelope_with(side, &region.active, v);
+            match goal {
+                Goal::AtLeast => value >= target,
+                Goal::AtMost => value <= target,
+            }
+        };
+        if !self.may_meet(goal, region, region.interior, meets) {
+            return None;
+        }
+        let v = self.solve(side, goal, region, target, region.interior)?;
+        let direction = match goal {
+            Goal::AtLeast => 1.0,
+            Goal::AtMost => -1.0,
+        };
+        let mut step = Self::rounding(region, target, v);
+        let mut candidate = v;
+        for _ in 0..CORRECTIONS {
+            if candidate < region.interior.lo || candidate > region.interior.hi {
+                return None;
+            }
+            if meets(candidate) {
+                return Some(candidate);
+            }
+            candidate = v + direction * step;
+            step *= 2.0;
+        }
+        None
+    }
+
+    /// An end of a sensor slice: the closed form over the closed region, moved outward by
+    /// the rounding scale (or, at a region end, beyond the band where the pointwise envelope
+    /// also counts this region's branches), so the slice is never narrower than the exact
+    /// one.
+    fn slice_end_in(&self, side: Side, goal: Goal, region: &Region, target: f64) -> Option<f64> {
+        let closed = Interval {
+            lo: region.start,
+            hi: region.end,
+        };
+        let meets = |v: f64| {
+            let value = self.envelope_with(side, &region.active, v);
+            match goal {
+                Goal::AtLeast => value >= target,
+                Goal::AtMost => value <= target,
+            }
+        };
+        if !self.may_meet(goal, region, closed, meets) {
+            return None;
+        }
+        let v = self.solve(side, goal, region, target, closed)?;
+        let outward = Self::rounding(region, target, v);
+        Some(match goal {
+            Goal::AtLeast if v <= region.start => v - clearance(v),
+            Goal::AtLeast => v - outward,
+            Goal::AtMost if v >= region.end => v + clearance(v),
+            Goal::AtMost => v + outward,
+        })
     }
 
     /// The smallest v at which the envelope of `side` reaches `target` (scanning regions
-    /// left to right), or `None` if no bracket reaches it.
+    /// left to right), or `None` if no region reaches it.
     fn first_at_least(&self, side: Side, target: f64) -> Option<f64> {
-        for (a, z) in self.regions(side) {
-            if a >= z {
-                continue;
-            }
-            let probe = interior(a, z);
-            let g = |v: f64| self.envelope_in(side, probe, v);
-            let z_eval = if z.is_finite() {
-                z
-            } else {
-                expand(a.max(-1.0), 1.0, |v| g(v) >= target)?
-            };
-            if g(z_eval) < target {
-                continue;
-            }
-            let a_eval = if a.is_finite() {
-                a
-            } else {
-                expand(z_eval.min(1.0), -1.0, |v| g(v) < target)?
-            };
-            if g(a_eval) >= target {
-                return Some(inside(a_eval, a, z));
-            }
-            return Some(inside(bisect(a_eval, z_eval, |v| g(v) >= target), a, z));
+        if !target.is_finite() {
+            return None;
         }
-        None
+        let goal = Goal::AtLeast;
+        self.regions(side).iter().find_map(|region| {
+            if Self::every_branch(side, goal) {
+                self.command_in(side, goal, region, target)
+            } else {
+                self.slice_end_in(side, goal, region, target)
+            }
+        })
     }
 
     /// The largest v at which the envelope of `side` is at most `target` (scanning regions
     /// right to left), or `None`.
     fn last_at_most(&self, side: Side, target: f64) -> Option<f64> {
-        for (a, z) in self.regions(side).into_iter().rev() {
-            if a >= z {
-                continue;
-            }
-            let probe = interior(a, z);
-            let g = |v: f64| self.envelope_in(side, probe, v);
-            let a_eval = if a.is_finite() {
-                a
-            } else {
-                expand(z.min(1.0), -1.0, |v| g(v) <= target)?
-            };
-            if g(a_eval) > target {
-                continue;
-            }
-            let z_eval = if z.is_finite() {
-                z
-            } else {
-                expand(a_eval.max(-1.0), 1.0, |v| g(v) > target)?
-            };
-            if g(z_eval) <= target {
-                return Some(inside(z_eval, a, z));
-            }
-            // Largest v with g(v) ≤ target: the bisection keeps `ok(lo)`.
-            let mut lo = a_eval;
-            let mut hi = z_eval;
-            for _ in 0..BISECTION_STEPS {
-                let mid = 0.5 * (lo + hi);
-                // Converged to adjacent floats: further steps would change nothing.
-                if mid <= lo || mid >= hi {
-                    break;
-                }
-                if g(mid) <= target {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            return Some(inside(lo, a, z));
+        if !target.is_finite() {
+            return None;
         }
-        None
+        let goal = Goal::AtMost;
+        self.regions(side).iter().rev().find_map(|region| {
+            if Self::every_branch(side, goal) {
+                self.command_in(side, goal, region, target)
+            } else {
+                self.slice_end_in(side, goal, region, target)
+            }
+        })
     }
 
     /// The smallest input v with `L(v) ≥ target`: from any state of the loop and for every
@@ -477,57 +817,6 @@ impl HysteresisEnvelope {
             .map(|v| self.upper(v) - self.lower(v))
             .fold(0.0, f64::max)
     }
-}
-
-/// Moves a point off the ends of its region `[a, z]` by more than the probe offset of
-/// [`HysteresisEnvelope::lower`], so that the pointwise envelope at the returned point uses
-/// this region's branches only (at a region end the neighbour's branches count too). The
-/// envelopes are continuous within a region, so the move changes the value by about 1e-10.
-fn inside(v: f64, a: f64, z: f64) -> f64 {
-    let eps = 1e-10 * v.abs().max(1.0);
-    let v = if a.is_finite() { v.max(a + eps) } else { v };
-    if z.is_finite() { v.min(z - eps) } else { v }
-}
-
-fn interior(a: f64, z: f64) -> f64 {
-    match (a.is_finite(), z.is_finite()) {
-        (true, true) => 0.5 * (a + z),
-        (false, true) => z - 1.0,
-        (true, false) => a + 1.0,
-        (false, false) => 0.0,
-    }
-}
-
-/// Moves from `start` in `direction` with doubling steps until `done`, returning that point.
-fn expand(start: f64, direction: f64, done: impl Fn(f64) -> bool) -> Option<f64> {
-    let mut step = 1.0;
-    let mut v = start;
-    for _ in 0..BRACKET_DOUBLINGS {
-        if done(v) {
-            return Some(v);
-        }
-        v = start + direction * step;
-        step *= 2.0;
-    }
-    None
-}
-
-/// The smallest point of `[lo, hi]` where the monotone predicate turns true (`ok(hi)` holds).
-fn bisect(lo: f64, hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
-    let (mut lo, mut hi) = (lo, hi);
-    for _ in 0..BISECTION_STEPS {
-        let mid = 0.5 * (lo + hi);
-        // Converged to adjacent floats: further steps would change nothing.
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if ok(mid) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    hi
 }
 
 #[cfg(test)]
@@ -642,5 +931,219 @@ mod tests {
         let env = HysteresisEnvelope::new(bx, "actuator", 0).unwrap();
         let v = env.input_guaranteeing_at_least(1.0).unwrap();
         assert!((v - 1.5).abs() < 1e-9);
+    }
+
+    /// The inverses as they were computed before the closed forms: a bisection of the
+    /// region's envelope to float resolution (an independent route to the same points).
+    mod bisection {
+        use super::super::{Goal, HysteresisEnvelope, Region, Side};
+
+        fn expand(start: f64, direction: f64, done: impl Fn(f64) -> bool) -> Option<f64> {
+            let mut step = 1.0;
+            let mut v = start;
+            for _ in 0..80 {
+                if done(v) {
+                    return Some(v);
+                }
+                v = start + direction * step;
+                step *= 2.0;
+            }
+            None
+        }
+
+        /// The crossing of `target` by the envelope of `region` on `[start, end]`: the
+        /// smallest v with envelope ≥ target (`AtLeast`) or the largest with ≤ (`AtMost`).
+        fn crossing(
+            env: &HysteresisEnvelope,
+            side: Side,
+            goal: Goal,
+            region: &Region,
+            target: f64,
+        ) -> Option<f64> {
+            let g = |v: f64| env.envelope_with(side, &region.active, v);
+            let ok = |v: f64| match goal {
+                Goal::AtLeast => g(v) >= target,
+                Goal::AtMost => g(v) <= target,
+            };
+            let (a, z) = (region.start, region.end);
+            let (inner, outer) = match goal {
+                Goal::AtLeast => (a, z),
+                Goal::AtMost => (z, a),
+            };
+            let toward_outer = if outer > inner { 1.0 } else { -1.0 };
+            // `outer` is the end where the goal is easiest to meet.
+            // Unbounded ends: start from the other end (or ±1) and double outward, as the
+            // bisection did.
+            let from = |x: f64, direction: f64| {
+                if direction > 0.0 {
+                    x.max(-1.0)
+                } else {
+                    x.min(1.0)
+                }
+            };
+            let outer_eval = if outer.is_finite() {
+                outer
+            } else {
+                expand(from(inner, toward_outer), toward_outer, ok)?
+            };
+            if !ok(outer_eval) {
+                return None;
+            }
+            let inner_eval = if inner.is_finite() {
+                inner
+            } else {
+                expand(from(outer_eval, -toward_outer), -toward_outer, |v| !ok(v))?
+            };
+            if ok(inner_eval) {
+                return Some(inner_eval);
+            }
+            let (mut bad, mut good) = (inner_eval, outer_eval);
+            for _ in 0..200 {
+                let mid = 0.5 * (bad + good);
+                if mid == bad || mid == good {
+                    break;
+                }
+                if ok(mid) {
+                    good = mid;
+                } else {
+                    bad = mid;
+                }
+            }
+            Some(good)
+        }
+
+        /// The first (`AtLeast`, left to right) or last (`AtMost`) region crossing.
+        pub(super) fn inverse(
+            env: &HysteresisEnvelope,
+            side: Side,
+            goal: Goal,
+            target: f64,
+        ) -> Option<f64> {
+            let regions = env.regions(side);
+            match goal {
+                Goal::AtLeast => regions
+                    .iter()
+                    .find_map(|r| crossing(env, side, goal, r, target)),
+                Goal::AtMost => regions
+                    .iter()
+                    .rev()
+                    .find_map(|r| crossing(env, side, goal, r, target)),
+            }
+        }
+    }
+
+    fn sensor_box() -> ParameterBox {
+        let k = HysteresisCoefficients {
+            m_t: 0.3,
+            m_l: 1.2,
+            m_r: 1.0,
+            m_b: 0.25,
+            m_s: 1.0,
+            m_i: 1.0,
+            c_t: 0.02,
+            c_l: -0.02,
+            c_r: 0.02,
+            c_b: -0.02,
+        };
+        let mut d = Vec::new();
+        for p in Parameter::ALL {
+            let r = match p {
+                Parameter::CT | Parameter::CL | Parameter::CR | Parameter::CB => 0.35,
+                _ => 0.15,
+            };
+            d.push((p, Deviation::Relative(r)));
+        }
+        ParameterBox::new(k, &d).unwrap()
+    }
+
+    /// Tolerance between the closed forms and the bisection: the clearance kept from region
+    /// ends (1e-10 relative) twice, plus rounding.
+    fn agree(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0)
+    }
+
+    #[test]
+    fn closed_forms_match_the_bisection_and_stay_on_the_safe_side() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for bx in [uncertain(), sensor_box()] {
+            let env = HysteresisEnvelope::new(bx, "actuator", 0).unwrap();
+            let mut worst: f64 = 0.0;
+            for k in 0..4000 {
+                // Levels across the loop and well beyond its corners, and a few huge ones.
+                let target = if k % 100 == 0 {
+                    rng.random_range(-1e6..1e6)
+                } else {
+                    rng.random_range(-3.0..3.0)
+                };
+                // Commands: the closed form agrees with the bisection, and the pointwise
+                // envelope at the command meets the level (the guarantee of law (10)).
+                let up = env.input_guaranteeing_at_least(target).unwrap();
+                let up_ref =
+                    bisection::inverse(&env, Side::Ascending, Goal::AtLeast, target).unwrap();
+                assert!(agree(up, up_ref), "at least {target}: {up} vs {up_ref}");
+                assert!(env.lower(up) >= target, "L({up}) < {target}");
+                let down = env.input_guaranteeing_at_most(target).unwrap();
+                let down_ref =
+                    bisection::inverse(&env, Side::Descending, Goal::AtMost, target).unwrap();
+                assert!(
+                    agree(down, down_ref),
+                    "at most {target}: {down} vs {down_ref}"
+                );
+                assert!(env.upper(down) <= target, "U({down}) > {target}");
+                // Sensor slices: the same ends, never inside the bisected ones.
+                let (lo, hi) = env.inputs_consistent_with(target).unwrap();
+                let lo_ref =
+                    bisection::inverse(&env, Side::Descending, Goal::AtLeast, target).unwrap();
+                let hi_ref =
+                    bisection::inverse(&env, Side::Ascending, Goal::AtMost, target).unwrap();
+                assert!(
+                    agree(lo, lo_ref) && lo <= lo_ref,
+                    "{target}: {lo} vs {lo_ref}"
+                );
+                assert!(
+                    agree(hi, hi_ref) && hi >= hi_ref,
+                    "{target}: {hi} vs {hi_ref}"
+                );
+                // Outside the slice the reading is impossible: U < w left of it, L > w right.
+                assert!(env.upper(lo - 1e-9 * lo.abs().max(1.0)) < target);
+                assert!(env.lower(hi + 1e-9 * hi.abs().max(1.0)) > target);
+                for (a, b) in [(up, up_ref), (down, down_ref), (lo, lo_ref), (hi, hi_ref)] {
+                    worst = worst.max((a - b).abs() / a.abs().max(1.0));
+                }
+            }
+            assert!(worst <= 1e-9, "worst relative difference {worst:e}");
+        }
+    }
+
+    #[test]
+    fn random_commands_hold_for_simulated_vertex_elements() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let bx = uncertain();
+        let env = HysteresisEnvelope::new(bx, "actuator", 0).unwrap();
+        let sets = vertices(&bx);
+        for _ in 0..40 {
+            let target = rng.random_range(-2.0..2.0);
+            let up = env.input_guaranteeing_at_least(target).unwrap();
+            let down = env.input_guaranteeing_at_most(target).unwrap();
+            for p in &sets {
+                // Independent of the envelope: the element's own boundaries and motion.
+                assert!(p.ascending(up) >= target - 1e-12);
+                assert!(p.descending(down) <= target + 1e-12);
+                let start = rng.random_range(-3.0..3.0);
+                let mut h = Hysteresis::new(*p, start, p.descending(start)).unwrap();
+                assert!(h.step(up) >= target - 1e-12);
+                assert!(h.step(down) <= target + 1e-12);
+            }
+            // The slice of a reading contains every vertex's consistent inputs.
+            let w = 0.5 * target;
+            let (lo, hi) = env.inputs_consistent_with(w).unwrap();
+            for p in &sets {
+                let margin = 1e-12;
+                assert!(lo <= p.descending_inverse(w) + margin);
+                assert!(p.ascending_inverse(w) <= hi + margin);
+            }
+        }
     }
 }
