@@ -115,6 +115,11 @@ struct Region {
     intercept_scale: f64,
     slope_scale: f64,
     least_slope: f64,
+    /// For each branch, the lines (bit k for line k) that may be the extreme one of the
+    /// side (lowest on the ascending side, highest on the descending one) somewhere on the
+    /// closed region; every other line is beaten by one of these by more than rounding at
+    /// both ends, hence everywhere between. The inverses solve with these lines only.
+    kept: [u32; 6],
     /// Whether the envelope is nondecreasing on the region with its margin (every active
     /// line rises by more than the margin's slope): then a region that does not meet the
     /// level at its easy end is skipped after one evaluation.
@@ -207,6 +212,77 @@ impl VertexLines {
             .copied()
             .zip(self.intercept.iter().copied())
             .take(self.len)
+    }
+
+    /// The lines of `mask` (bit k for line k).
+    fn iter_kept(&self, mask: u32) -> impl Iterator<Item = (f64, f64)> + '_ {
+        let mut rest = mask;
+        std::iter::from_fn(move || {
+            if rest == 0 {
+                return None;
+            }
+            let k = rest.trailing_zeros() as usize;
+            rest &= rest - 1;
+            // `get` ends the iteration at `len` (and at the array end).
+            let line = (*self.slope.get(k)?, *self.intercept.get(k)?);
+            (k < self.len).then_some(line)
+        })
+    }
+
+    /// `(min, max)` of the lines of `mask` at v, widened by the rounding margin.
+    #[inline]
+    fn range_kept(&self, v: f64, mask: u32) -> (f64, f64) {
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for (slope, intercept) in self.iter_kept(mask) {
+            let value = slope * v + intercept;
+            lo = lo.min(value);
+            hi = hi.max(value);
+        }
+        let margin = self.margin(v);
+        (lo - margin, hi + margin)
+    }
+
+    /// The lines that may be the extreme one of `side` somewhere on `[start, end]` (see
+    /// `Region::kept`). Line j beats line k when it is beyond it (below on the ascending
+    /// side, above on the descending one) by more than `8 ε (C + S |e|)` at each finite end
+    /// e and does not approach it toward an infinite end, so the exact lines keep that
+    /// order on the whole interval; of identical lines the first is kept.
+    fn extreme_lines(&self, side: Side, start: f64, end: f64) -> u32 {
+        let sign = match side {
+            Side::Ascending => 1.0,
+            Side::Descending => -1.0,
+        };
+        let beats = |j: usize, (sj, cj): (f64, f64), k: usize, (sk, ck): (f64, f64)| {
+            if sj == sk && cj == ck {
+                return j < k;
+            }
+            let at = |e: f64| {
+                let slack =
+                    8.0 * f64::EPSILON * (self.intercept_scale + self.slope_scale * e.abs());
+                sign * ((sk * e + ck) - (sj * e + cj)) > slack
+            };
+            let toward = |e: f64| {
+                if e.is_finite() {
+                    at(e)
+                } else {
+                    sign * (sk - sj) * e.signum() >= 0.0
+                }
+            };
+            let both_open = !start.is_finite() && !end.is_finite();
+            toward(start) && toward(end) && (!both_open || at(0.0))
+        };
+        let mut mask = 0;
+        for (k, line) in self.iter().enumerate() {
+            let beaten = self
+                .iter()
+                .enumerate()
+                .any(|(j, other)| j != k && beats(j, other, k, line));
+            if !beaten {
+                mask |= 1 << k;
+            }
+        }
+        mask
     }
 
     /// The rounding margin `MARGIN (C + S |v|)` at v.
@@ -333,6 +409,12 @@ fn sorted(values: [f64; 6]) -> [f64; 6] {
     v
 }
 
+/// How far beyond a region end its kept lines stay valid: ten times the probe offset of
+/// the pointwise envelope.
+fn reach(v: f64) -> f64 {
+    1e-11 * v.abs().max(1.0)
+}
+
 /// The clearance kept from a region end at `v`.
 fn clearance(v: f64) -> f64 {
     REGION_CLEARANCE * v.abs().max(1.0)
@@ -386,6 +468,7 @@ impl HysteresisEnvelope {
             slope_scale: 0.0,
             least_slope: 0.0,
             monotone: false,
+            kept: [0; 6],
         };
         let mut envelope = Self {
             parameters,
@@ -460,7 +543,18 @@ impl HysteresisEnvelope {
                 slope_scale: 0.0,
                 least_slope: f64::INFINITY,
                 monotone: true,
+                kept: [0; 6],
             };
+            for ((kept, lines), _) in region
+                .kept
+                .iter_mut()
+                .zip(&self.lines)
+                .zip(active)
+                .filter(|(_, on)| *on)
+            {
+                // Valid a little beyond the ends, where the pointwise envelope looks.
+                *kept = lines.extreme_lines(side, start - reach(start), end + reach(end));
+            }
             for (lines, _) in self.lines.iter().zip(active).filter(|(_, on)| *on) {
                 region.intercept_scale = region.intercept_scale.max(lines.intercept_scale);
                 region.slope_scale = region.slope_scale.max(lines.slope_scale);
@@ -531,6 +625,54 @@ impl HysteresisEnvelope {
             .map(|(pair, _)| pair)
     }
 
+    /// The active branches of `region` with their clamp and kept lines.
+    fn region_branches<'a>(
+        &'a self,
+        side: Side,
+        region: &'a Region,
+    ) -> impl Iterator<Item = ((&'a VertexLines, f64), &'a u32)> + 'a {
+        let clamps = match side {
+            Side::Ascending => &self.floors,
+            Side::Descending => &self.ceilings,
+        };
+        self.lines
+            .iter()
+            .zip(clamps.iter().copied())
+            .zip(region.kept.iter())
+            .zip(region.active.iter())
+            .filter(|(_, on)| **on)
+            .map(|(item, _)| item)
+    }
+
+    /// The envelope of `region` at `v` (within the region's reach), from its kept lines.
+    fn envelope_in(&self, side: Side, region: &Region, v: f64) -> f64 {
+        let mut value = match side {
+            Side::Ascending => f64::INFINITY,
+            Side::Descending => f64::NEG_INFINITY,
+        };
+        for ((lines, clamp), &kept) in self.region_branches(side, region) {
+            let (lo, hi) = lines.range_kept(v, kept);
+            value = match side {
+                Side::Ascending => value.min(lo.max(clamp)),
+                Side::Descending => value.max(hi.min(clamp)),
+            };
+        }
+        value
+    }
+
+    /// The envelope of `side` at `v` with the branches active at `probe`: those of the
+    /// region strictly containing it (kept lines), or at a break itself, of both sides.
+    fn envelope_at(&self, side: Side, probe: f64, v: f64) -> f64 {
+        match self
+            .regions(side)
+            .iter()
+            .find(|r| probe > r.start && probe < r.end)
+        {
+            Some(region) => self.envelope_in(side, region, v),
+            None => self.envelope_with(side, &self.active_mask(side, probe), v),
+        }
+    }
+
     /// The envelope of `side` at `v` with the active branches `active`.
     fn envelope_with(&self, side: Side, active: &[bool; 6], v: f64) -> f64 {
         let mut value = match side {
@@ -561,8 +703,8 @@ impl HysteresisEnvelope {
     fn pointwise(&self, side: Side, v: f64) -> f64 {
         let eps = 1e-12 * v.abs().max(1.0);
         let (a, b) = (
-            self.envelope_with(side, &self.active_mask(side, v - eps), v),
-            self.envelope_with(side, &self.active_mask(side, v + eps), v),
+            self.envelope_at(side, v - eps, v),
+            self.envelope_at(side, v + eps, v),
         );
         match side {
             Side::Ascending => a.min(b),
@@ -611,7 +753,7 @@ impl HysteresisEnvelope {
         if Self::every_branch(side, goal) {
             for half in halves {
                 let mut set = within;
-                for (lines, clamp) in self.active_branches(side, &region.active) {
+                for ((lines, clamp), &kept) in self.region_branches(side, region) {
                     // A clamp on the target's side satisfies the branch everywhere.
                     let exempt = match goal {
                         Goal::AtLeast => clamp >= target,
@@ -620,7 +762,7 @@ impl HysteresisEnvelope {
                     if exempt {
                         continue;
                     }
-                    for line in lines.iter() {
+                    for line in lines.iter_kept(kept) {
                         set = set.meet(lines.line_set(line, side, goal, target, half, within));
                     }
                 }
@@ -632,7 +774,7 @@ impl HysteresisEnvelope {
             None
         } else {
             let mut best: Option<f64> = None;
-            for (lines, clamp) in self.active_branches(side, &region.active) {
+            for ((lines, clamp), &kept) in self.region_branches(side, region) {
                 // The clamp must let the branch reach the target.
                 let reachable = match goal {
                     Goal::AtLeast => clamp >= target,
@@ -641,7 +783,7 @@ impl HysteresisEnvelope {
                 if !reachable {
                     continue;
                 }
-                for line in lines.iter() {
+                for line in lines.iter_kept(kept) {
                     for half in halves {
                         let set = lines.line_set(line, side, goal, target, half, within);
                         if set.is_empty() {
@@ -693,7 +835,7 @@ impl HysteresisEnvelope {
     /// evaluation disagrees), so the returned point always satisfies the goal as evaluated.
     fn command_in(&self, side: Side, goal: Goal, region: &Region, target: f64) -> Option<f64> {
         let meets = |v: f64| {
-            let value = self.envelope_with(side, &region.active, v);
+            let value = self.envelope_in(side, region, v);
             match goal {
                 Goal::AtLeast => value >= target,
                 Goal::AtMost => value <= target,
@@ -732,7 +874,7 @@ impl HysteresisEnvelope {
             hi: region.end,
         };
         let meets = |v: f64| {
-            let value = self.envelope_with(side, &region.active, v);
+            let value = self.envelope_in(side, region, v);
             match goal {
                 Goal::AtLeast => value >= target,
                 Goal::AtMost => value <= target,
@@ -1144,6 +1286,54 @@ mod tests {
                 assert!(lo <= p.descending_inverse(w) + margin);
                 assert!(p.ascending_inverse(w) <= hi + margin);
             }
+        }
+    }
+
+    #[test]
+    fn kept_lines_give_the_extreme_of_all_lines_on_their_region() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for bx in [uncertain(), sensor_box()] {
+            let env = HysteresisEnvelope::new(bx, "actuator", 0).unwrap();
+            let mut kept_total = 0;
+            let mut all_total = 0;
+            for side in [Side::Ascending, Side::Descending] {
+                for region in env.regions(side) {
+                    let pairs = env.lines.iter().zip(region.kept).zip(region.active);
+                    for ((lines, kept), _) in pairs.filter(|(_, on)| *on) {
+                        kept_total += kept.count_ones() as usize;
+                        all_total += lines.len;
+                        let extreme = |v: f64, mask: u32| {
+                            let values = lines.iter_kept(mask).map(|(s, c)| s * v + c);
+                            match side {
+                                Side::Ascending => values.fold(f64::INFINITY, f64::min),
+                                Side::Descending => values.fold(f64::NEG_INFINITY, f64::max),
+                            }
+                        };
+                        // The closed region, the unbounded ones cut 50 from their end.
+                        let lo = if region.start.is_finite() {
+                            region.start
+                        } else {
+                            region.end - 50.0
+                        };
+                        let hi = if region.end.is_finite() {
+                            region.end
+                        } else {
+                            region.start + 50.0
+                        };
+                        for _ in 0..200 {
+                            let v = rng.random_range(lo..=hi);
+                            let (kept_value, all_value) = (extreme(v, kept), extreme(v, u32::MAX));
+                            let rounding = 8.0
+                                * f64::EPSILON
+                                * (lines.intercept_scale + lines.slope_scale * v.abs());
+                            assert!((kept_value - all_value).abs() <= rounding, "v = {v}");
+                        }
+                    }
+                }
+            }
+            // The pruning is what makes the closed forms cheap: most lines never bind.
+            assert!(2 * kept_total < all_total, "{kept_total} of {all_total}");
         }
     }
 }
