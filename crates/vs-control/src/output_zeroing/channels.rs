@@ -43,8 +43,8 @@ impl SensorChannel {
     }
 
     /// `(ŷ, δ̄_y(y_m))`. The bound is the larger distance from ŷ to the ends of the slice of
-    /// outputs consistent with `y_m` over the box; if the slice cannot be bracketed (an
-    /// astronomically large reading) the bound is infinite.
+    /// outputs consistent with `y_m` over the box; if the slice has no finite ends (a
+    /// non-finite reading) the bound is infinite.
     #[inline]
     pub fn estimate(&self, y_m: f64) -> (f64, f64) {
         let estimate = self.inverse.estimate(y_m).estimate;

@@ -23,7 +23,11 @@
 //! respectively; while on `F_desc`, I, L and T are at most the highest of `P_bl`, `P_tl`,
 //! `P_tr` (the lines of a vertex extended beyond its own corner would otherwise count).
 //! Between consecutive corner-range ends the active set is fixed and
-//! L, U are nondecreasing (every branch's slope exceeds its slope uncertainty).
+//! L, U are nondecreasing (every branch's slope exceeds its slope uncertainty). Choosing v
+//! with `L(v) ≥ ū` guarantees `u ≥ ū` whatever the parameters and the state of the loop:
+//! this is the "branch the actuator output is guaranteed to be on" of law (10), with the
+//! margins (9) carried by the vertex lines (derivation:
+//! `docs/derivations/paper-b-control-laws.md`, section 5).
 //!
 //! Everything above depends on the box only, so it is tabulated once, at construction: the
 //! corner ranges, the regions of each side with their active branches, and the vertex lines
@@ -32,13 +36,13 @@
 //! on each half-line `v ≤ 0`, `v ≥ 0`, again a line, so the set where a region's envelope
 //! meets a level is an intersection (commands: every branch, every line) or a union (sensor
 //! slices: some branch, some line) of intervals whose ends are `(level − intercept)/slope`.
-//! The inverses are these closed forms, region by region; no search runs at a sample.
-//! Rounding is put on the safe side: a command is confirmed by evaluating the envelope at
-//! it (and moved by a few rounding steps toward the feasible side if the evaluation
-//! disagrees), and a slice end is moved outward by its rounding scale. Choosing v with `L(v) ≥ ū`
-//! guarantees `u ≥ ū` whatever the parameters and the state of the loop: this is the
-//! "branch the actuator output is guaranteed to be on" of law (10), with the margins (9)
-//! carried by the vertex lines (derivation: `docs/derivations/paper-b-control-laws.md`, section 5).
+//! The inverses are these closed forms, region by region; no search runs at a sample. Per
+//! region only the vertex lines that can be the extreme one somewhere on it are kept (about
+//! a tenth; a line is dropped only when another beats it by more than rounding at both
+//! ends). Rounding is put on the safe side: a command is confirmed by evaluating the
+//! envelope at it (and moved by a few rounding steps toward the feasible side if the
+//! evaluation disagrees), and a slice end is moved outward by its rounding scale, or past
+//! the region clearance when it lies at a region end.
 
 use vs_plant::nonlinear::hysteresis::Point;
 use vs_plant::nonlinear::{Branch, HysteresisCoefficients, Parameter, ParameterBox};

@@ -1,7 +1,7 @@
 //! Paper B's Assumption 2.1: a square plant `ẋ = A x + B u`, `y = C x` admits a stable
 //! sliding motion on `y = 0` driven by output information only when i) `det(CB) ≠ 0` and
 //! ii) every invariant zero of (A, B, C) lies in the open left half-plane (Edwards and
-//! Spurgeon's conditions, the paper's reference [22]). [`check_assumption_2_1`] checks both
+//! Spurgeon's conditions, the paper's reference \[22\]). [`check_assumption_2_1`] checks both
 //! and refuses a plant that fails one, naming which.
 
 use vs_design::dense::{eigenvalues, inverse};

@@ -42,7 +42,7 @@ pub trait ZeroingLaw<const M: usize> {
     /// The switching gain of the last update, per channel (for traces).
     fn last_gain(&self) -> SVector<f64, M>;
     /// Whether the last update could not guarantee the sliding condition (a numerical
-    /// outcome, e.g. a demanded level no bracket reached).
+    /// outcome, e.g. a demanded level the envelope reaches in no region).
     fn last_infeasible(&self) -> bool;
 }
 

@@ -24,7 +24,7 @@ use super::sensor_only::switching_gain;
 use crate::model_following::SwitchingFunction;
 
 /// The command that guarantees the sliding condition for the sign `side` of `y_m`
-/// (`+1` or `−1`), or `None` if no bracket reaches the level.
+/// (`+1` or `−1`), or `None` if the envelope reaches the level in no region.
 #[inline]
 pub(crate) fn guaranteed_command(
     actuator: &ActuatorChannel,
