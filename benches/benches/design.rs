@@ -106,11 +106,11 @@ fn bench_describing_function(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(
-    benches,
-    bench_controllability,
-    bench_pole_placement,
-    bench_regular_form,
-    bench_describing_function
-);
+// No plots: criterion's plotting backend needs a system font, and the figures are read from
+// the printed medians anyway.
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = bench_controllability, bench_pole_placement, bench_regular_form, bench_describing_function
+}
 criterion_main!(benches);

@@ -88,8 +88,8 @@ fn paper_a_loop_steps_without_allocating() {
 #[test]
 fn paper_b_loops_step_without_allocating() {
     use vs_sim::scenarios::paper_b::{PaperBConfig, Variation, mimo_loop, siso_loop};
-    // The SISO loop with actuator and sensor hysteresis (observer, envelope bisections,
-    // hysteresis-aware command) and the 2×2 MIMO loop: 2,000 steps of 1 ms each.
+    // The SISO loop with actuator and sensor hysteresis (observer, tabulated envelope
+    // inverses, hysteresis-aware command) and the 2×2 MIMO loop: 2,000 steps of 1 ms each.
     let mut siso = siso_loop(&PaperBConfig::demonstration(Variation::Perturbed)).unwrap();
     let mut state = siso.start().unwrap();
     let before = ALLOCATIONS.with(Cell::get);
