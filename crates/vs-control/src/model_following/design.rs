@@ -330,8 +330,8 @@ pub fn design_model_following(
     }
     let d = plant.disturbance();
     let c_d = c * d;
-    let f_bar = Mat::from_fn(plant.f_bound().len(), 1, |k, _| plant.f_bound()[k]);
-    let abs_cd_fbar = abs(c_d.as_ref()) * &f_bar;
+    let f_bar = faer::ColRef::from_slice(plant.f_bound());
+    let abs_cd_fbar = abs(c_d.as_ref()) * f_bar.as_mat();
     let erzberger = erzberger(ap, bp, a_m, b_m, options.erzberger_tolerance)?;
     Ok(ModelFollowingDesign {
         c: c.to_owned(),
