@@ -19,7 +19,8 @@
 //! continuous there and `N(D) = 0`. For `D = 0`, `N = m`.
 //!
 //! Near `M → D⁺` the sum `π/2 + asin x` is evaluated as `2 asin √(1 − r)` to avoid the
-//! cancellation of `asin x → −π/2`.
+//! cancellation of `asin x → −π/2`, and for `r < 1/2` as `π − 2 asin √r`, which keeps asin
+//! away from 1 as `M/D → ∞`.
 
 use core::f64::consts::PI;
 
@@ -59,8 +60,15 @@ pub fn backlash_describing_function(
 pub(crate) fn normalised(r: f64) -> Complex64 {
     let s = 1.0 - r;
     let x = 1.0 - 2.0 * r;
-    // π/2 + asin x = acos(−x) = 2 asin √s, and √(1 − x²) = 2 √(r s).
-    let in_phase = (2.0 * s.sqrt().asin() + x * 2.0 * (r * s).sqrt()) / PI;
+    // π/2 + asin x = acos(−x) = 2 asin √s = π − 2 asin √r, and √(1 − x²) = 2 √(r s). Each
+    // form takes asin away from 1, where its derivative is unbounded: √s for r ≥ 1/2 (s is
+    // exact there), √r below.
+    let arc = if r >= 0.5 {
+        2.0 * s.sqrt().asin()
+    } else {
+        PI - 2.0 * r.sqrt().asin()
+    };
+    let in_phase = (arc + x * 2.0 * (r * s).sqrt()) / PI;
     let quadrature = -4.0 / PI * r * s;
     Complex64::new(in_phase, quadrature)
 }

@@ -285,3 +285,27 @@ fn backlash_closed_form_matches_fourier_on_random_cases() {
         })
         .unwrap();
 }
+
+/// A gap small against the amplitude (r = D/M → 0): the in-phase gain is
+/// `1 − 16/(3π) r^{3/2} + O(r^{5/2})` (expand `π/2 + asin x + x √(1 − x²)` with `x = 1 − 2r`),
+/// so it never exceeds m and differs from m by less than an ulp for r ≤ 1e-10. Evaluating
+/// `2 asin √(1 − r)` there (asin at 1, where its derivative is unbounded) gave errors of
+/// 3e-9 · m and `Re N > m` (found by the `nonlinear_elements` fuzz target, where a slope
+/// m = 1.6759765625e-19 gave Re N = 1.6759765630e-19).
+#[test]
+fn backlash_gain_is_accurate_for_a_small_gap() {
+    for r in [1e-16, 3e-16, 1e-14, 3e-13, 1e-12, 1e-10, 1e-8, 1e-6] {
+        let n = backlash_describing_function(r, 1.0, 1.0).unwrap();
+        let reference = 1.0 - 16.0 / (3.0 * PI) * r.powf(1.5);
+        let tail = r.powf(2.5) * 10.0;
+        assert!(n.re <= 1.0, "Re N = {} above m at r = {r}", n.re);
+        assert!(
+            (n.re - reference).abs() <= 4.0 * f64::EPSILON + tail,
+            "Re N = {} at r = {r}, series {reference}",
+            n.re
+        );
+        // The quadrature part −(4/π) r (1 − r) has no cancellation.
+        let quadrature = -4.0 / PI * r * (1.0 - r);
+        assert!((n.im - quadrature).abs() <= 4.0 * f64::EPSILON * quadrature.abs());
+    }
+}
