@@ -85,7 +85,8 @@ impl RegularForm {
     ///
     /// # Errors
     /// Dimension and finiteness errors on A and B; [`DesignError::RankDeficient`] when B does
-    /// not have full column rank (then no B2 is nonsingular).
+    /// not have full column rank (then no B2 is nonsingular); [`DesignError::NonFinite`]
+    /// naming `M A M⁻¹` or `M B` when the transformed matrices overflow.
     ///
     /// ```
     /// use vs_design::{dense::from_rows, regular_form::RegularForm};
@@ -120,7 +121,8 @@ impl RegularForm {
     ///
     /// # Errors
     /// Dimension and finiteness errors; [`DesignError::Singular`] for a singular M or B2;
-    /// [`DesignError::NotRegularForm`] when the top `n − m` rows of `MB` do not vanish.
+    /// [`DesignError::NotRegularForm`] when the top `n − m` rows of `MB` do not vanish;
+    /// [`DesignError::NonFinite`] naming `M A M⁻¹` or `M B` when they overflow.
     pub fn with_transform(
         a: MatRef<'_, f64>,
         b: MatRef<'_, f64>,
@@ -166,7 +168,10 @@ impl RegularForm {
         let n = a.nrows();
         let n_in = b.ncols();
         let a_bar = &m * a * &m_inv;
+        // Finite A, B and M can still overflow here (entries near f64::MAX).
+        check_finite("M A M⁻¹", a_bar.as_ref())?;
         let mb = &m * b;
+        check_finite("M B", mb.as_ref())?;
         let b2 = mb.as_ref().submatrix(n - n_in, 0, n_in, n_in).to_owned();
         // B2 must be invertible (guaranteed by rank(B) = m and M nonsingular, checked anyway).
         inverse("B2", b2.as_ref(), MIN_RCOND)?;

@@ -351,6 +351,33 @@ fn erzberger_checks_every_matrix() {
     }
 }
 
+/// Finite A and B whose transformed matrix overflows: with B = [1; 1] the QR transform is a
+/// 45° rotation, and M A Mᵀ has the entry 2 · f64::MAX. It was returned as a regular form
+/// with an infinite Ā (found by the `regular_form_surface` fuzz target).
+#[test]
+fn regular_form_refuses_an_overflowing_transformed_a() {
+    let big = f64::MAX;
+    let a = from_rows("A", &[&[big, big], &[big, big]]).unwrap();
+    let b = from_rows("B", &[&[1.0], &[1.0]]).unwrap();
+    assert!(matches!(
+        RegularForm::from_qr(a.as_ref(), b.as_ref()),
+        Err(DesignError::NonFinite {
+            what: "M A M⁻¹",
+            ..
+        })
+    ));
+    // A given transform takes the same checks: M = f64::MAX · I is well conditioned and keeps
+    // Ā = A, but M B overflows for B = [0; 2].
+    let b = from_rows("B", &[&[0.0], &[2.0]]).unwrap();
+    let opts = RegularFormOptions::default();
+    let small_a = from_rows("A", &[&[0.0, 1.0], &[0.0, 0.0]]).unwrap();
+    let huge = Mat::<f64>::from_fn(2, 2, |i, j| if i == j { big } else { 0.0 });
+    assert!(matches!(
+        RegularForm::with_transform(small_a.as_ref(), b.as_ref(), huge.as_ref(), &opts),
+        Err(DesignError::NonFinite { what: "M B", .. })
+    ));
+}
+
 #[test]
 fn regular_form_checks_a_b_and_m() {
     let (a, b) = double_integrator();
