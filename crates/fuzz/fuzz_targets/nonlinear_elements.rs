@@ -25,7 +25,7 @@
 use arbitrary::Arbitrary;
 use libfuzzer_sys::fuzz_target;
 use num_complex::Complex64;
-use vs_fuzz::Num;
+use vs_fuzz::{Num, checkable};
 use vs_plant::block::{ElementState, ScalarElement};
 use vs_plant::describing_function::{
     FourierConfig, backlash_describing_function, backlash_first_order_fit,
@@ -100,8 +100,9 @@ struct Input {
     transient_periods: u8,
 }
 
+/// Finite, at most 1e100 in size, and zero or at least 1e-100 (no overflow, no underflow).
 fn moderate(values: &[f64]) -> bool {
-    values.iter().all(|x| x.is_finite() && x.abs() <= MODERATE)
+    values.iter().all(|&x| checkable(x))
 }
 
 /// A few ulps of the largest number involved.

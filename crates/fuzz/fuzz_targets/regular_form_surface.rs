@@ -23,8 +23,8 @@ use vs_design::dense::eigenvalues;
 use vs_design::regular_form::{RegularForm, RegularFormOptions};
 use vs_design::switching_surface::{SwitchingSurfaceOptions, design_switching_surface};
 use vs_fuzz::{
-    ABS_FLOOR, CHECK_SCALE_LIMIT, Num, PoleRequest, all_finite, assert_places, dim, distance,
-    frobenius, matrix, poles, product, sigma_min_shifted, value_or,
+    ABS_FLOOR, CHECK_SCALE_LIMIT, Num, PoleRequest, all_finite, assert_places, checkable, dim,
+    distance, frobenius, matrix, poles, product, sigma_min_shifted, value_or,
 };
 
 #[derive(Debug, Arbitrary)]
@@ -62,7 +62,7 @@ fn check_regular_form(
     let t_inv = rf.inverse_transform();
     assert!(all_finite(t) && all_finite(t_inv) && all_finite(rf.a_transformed()));
     let (nt, ni, na, nb) = (frobenius(t), frobenius(t_inv), frobenius(a), frobenius(b));
-    if nt * ni * na.max(nb) >= CHECK_SCALE_LIMIT || (nt * ni * na.max(nb)).is_nan() {
+    if !(checkable(na) && checkable(nb) && checkable(nt * ni * na.max(nb))) {
         return;
     }
     let nf = n as f64;
@@ -207,9 +207,12 @@ fuzz_target!(|input: Input| {
         frobenius(t),
     );
     let nti = frobenius(surface.regular_form().inverse_transform());
-    if !(na.max(nb).max(nc) * nt * nti < CHECK_SCALE_LIMIT
-        && frobenius(c_bar.as_ref()) < CHECK_SCALE_LIMIT)
-    {
+    let in_range = checkable(na)
+        && checkable(nb)
+        && checkable(nc)
+        && na.max(nb).max(nc) * nt * nti < CHECK_SCALE_LIMIT
+        && frobenius(c_bar.as_ref()) < CHECK_SCALE_LIMIT;
+    if !in_range {
         return;
     }
     let eps = 1e3 * (n as f64) * f64::EPSILON;

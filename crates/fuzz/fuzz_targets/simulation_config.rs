@@ -274,7 +274,7 @@ fn exercise<P: Propagator<2, 1, 2>>(
         let y = state.plant_state();
         if let Some((expected, rel)) = expected_step(method, a0, a1, x, v, h) {
             let scale = x.norm() + h * v.abs() + expected.norm();
-            if scale.is_finite() && scale < 1e100 {
+            if scale.is_finite() && scale < 1e100 && rel.is_finite() {
                 let err = ((y[0] - expected[0]).powi(2) + (y[1] - expected[1]).powi(2)).sqrt();
                 assert!(
                     err <= rel * scale + ABS_FLOOR,
@@ -315,9 +315,12 @@ fn check_zoh(input: &Input) {
             );
         }
         if na * h <= 5.0 && n > 0 {
+            // Φ is read off the block exponential of [[A, B], [0, 0]] h, accurate relative to
+            // the norm of the whole block, Γ included.
             let reference = (to_nalgebra(a.as_ref()) * h).exp();
             let err = (to_nalgebra(phi.as_ref()) - &reference).norm();
-            let bound = 1e-10 * (2.0 * na * h).exp() * reference.norm().max(1.0);
+            let block = reference.norm().max(1.0) + frobenius(gamma.as_ref());
+            let bound = 1e-10 * (2.0 * na * h).exp() * block;
             assert!(err <= bound, "Φ differs from nalgebra's e^(Ah) by {err:e}");
         }
     }

@@ -19,9 +19,9 @@ use vs_design::controllability::{
     observability_decomposition,
 };
 use vs_design::{DesignError, StateSpace};
-use vs_fuzz::sigma_min_shifted;
 use vs_fuzz::{
-    ABS_FLOOR, CHECK_SCALE_LIMIT, Num, all_finite, dim, distance, frobenius, matrix, product,
+    ABS_FLOOR, CHECK_SCALE_LIMIT, Num, all_finite, checkable, dim, distance, frobenius, matrix,
+    product, sigma_min_shifted,
 };
 
 #[derive(Debug, Arbitrary)]
@@ -81,9 +81,16 @@ fn check_kalman(a: MatRef<'_, f64>, b: MatRef<'_, f64>, k: &KalmanDecomposition,
         }
     }
     let norm = frobenius(a).hypot(frobenius(b));
+    if !checkable(norm) {
+        // Beyond f64's range ‖[A B]‖_F overflows and the rank tolerance is ∞ or NaN.
+        return;
+    }
     let tol = k.tolerance();
-    assert!(tol >= 0.0, "{what}: negative tolerance {tol}");
-    if !(norm < CHECK_SCALE_LIMIT && tol < CHECK_SCALE_LIMIT && all_finite(t)) {
+    assert!(
+        tol >= 0.0,
+        "{what}: tolerance {tol} for ‖[A B]‖_F = {norm:e}"
+    );
+    if !(tol < CHECK_SCALE_LIMIT && all_finite(t)) {
         return;
     }
     let nf = n as f64;
@@ -153,7 +160,7 @@ fuzz_target!(|input: Input| {
         Ok(poles) => {
             assert_eq!(poles.len(), n, "poles of an n = {n} model");
             let norm = frobenius(a.as_ref());
-            if norm < CHECK_SCALE_LIMIT {
+            if checkable(norm) {
                 for &lambda in &poles {
                     if let Some(sigma) = sigma_min_shifted(a.as_ref(), lambda) {
                         let bound =

@@ -17,6 +17,16 @@ use num_complex::Complex64;
 /// in the bounds may overflow; the targets still require "no panic" there.
 pub const CHECK_SCALE_LIMIT: f64 = 1e100;
 
+/// Smallest nonzero norm for which the numerical checks are applied: below it, products of
+/// entries underflow and the decompositions (and the checks) lose their relative accuracy.
+pub const CHECK_SCALE_FLOOR: f64 = 1e-100;
+
+/// Whether a nonnegative figure is in the range where the numerical checks apply: zero, or
+/// between [`CHECK_SCALE_FLOOR`] and [`CHECK_SCALE_LIMIT`].
+pub fn checkable(x: f64) -> bool {
+    x == 0.0 || (CHECK_SCALE_FLOOR..CHECK_SCALE_LIMIT).contains(&x.abs())
+}
+
 /// An absolute floor added to every rounding bound: relative bounds do not hold for
 /// subnormal numbers, whose products lose their precision.
 pub const ABS_FLOOR: f64 = 1e-300;
@@ -239,7 +249,7 @@ pub fn assert_places(closed: MatRef<'_, f64>, target: &[Complex64], accuracy: f6
     );
     let norm = frobenius(closed);
     let scale = target.iter().map(|p| p.norm()).fold(1.0_f64, f64::max);
-    if !(norm.is_finite() && norm < CHECK_SCALE_LIMIT && scale < CHECK_SCALE_LIMIT) {
+    if !(checkable(norm) && scale < CHECK_SCALE_LIMIT) {
         return;
     }
     for &lambda in target {
