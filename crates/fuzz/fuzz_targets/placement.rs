@@ -23,8 +23,8 @@ use vs_design::placement::{
     CONJUGATE_TOLERANCE, PlacementMethod, PlacementOptions, place_observer, place_poles,
 };
 use vs_fuzz::{
-    Num, PoleRequest, all_finite, assert_places, bottleneck_distance, dim, matrix, poles, product,
-    value_or,
+    Num, PoleRequest, all_finite, assert_places, bottleneck_distance, dim, frobenius, matrix,
+    poles, product, value_or,
 };
 
 #[derive(Debug, Arbitrary)]
@@ -123,7 +123,14 @@ fuzz_target!(|input: Input| {
         let mut target = dual.requested().to_vec();
         target.extend_from_slice(obs.unobservable_modes());
         let closed = &a - product(l, c.as_ref());
-        assert_places(closed.as_ref(), &target, obs.accuracy(), "A − L C");
+        let formation = frobenius(a.as_ref()) + frobenius(l) * frobenius(c.as_ref());
+        assert_places(
+            closed.as_ref(),
+            &target,
+            obs.accuracy(),
+            formation,
+            "A − L C",
+        );
     } else {
         let b = matrix(n, m, &input.b);
         let Ok(p) = place_poles(a.as_ref(), b.as_ref(), &requested, &options) else {
@@ -154,6 +161,7 @@ fuzz_target!(|input: Input| {
         let mut target = p.requested().to_vec();
         target.extend_from_slice(p.uncontrollable_modes());
         let closed = &a - product(b.as_ref(), k);
-        assert_places(closed.as_ref(), &target, p.accuracy(), "A − B K");
+        let formation = frobenius(a.as_ref()) + frobenius(b.as_ref()) * frobenius(k);
+        assert_places(closed.as_ref(), &target, p.accuracy(), formation, "A − B K");
     }
 });

@@ -242,10 +242,12 @@ fuzz_target!(|input: Input| {
     let closed = rf.a11().to_owned() - product(rf.a12(), gain);
     let mut target = placement.requested().to_vec();
     target.extend_from_slice(placement.uncontrollable_modes());
+    let formation = frobenius(rf.a11()) + frobenius(rf.a12()) * nk;
     assert_places(
         closed.as_ref(),
         &target,
         placement.accuracy(),
+        formation,
         "A11 − A12 K",
     );
     assert!(surface.check_distance() <= options.placement.tolerance);

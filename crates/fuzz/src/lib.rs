@@ -239,7 +239,17 @@ pub fn sigma_min_shifted(m: MatRef<'_, f64>, lambda: Complex64) -> Option<f64> {
 /// `σ_min(closed − λI) ≤ ‖E‖₂ + accuracy · scale`. A gain that does not place λ gives a
 /// σ_min of the order of the distance from λ to the nearest eigenvalue (times a conditioning
 /// factor), which this catches whenever that exceeds the bound.
-pub fn assert_places(closed: MatRef<'_, f64>, target: &[Complex64], accuracy: f64, what: &str) {
+///
+/// `formation` is the size of the terms that were subtracted to form `closed`
+/// (`‖A‖ + ‖B‖ ‖K‖`): with a large gain, `A − BK` formed by two codes differs by rounding of
+/// that size, not of `‖closed‖`.
+pub fn assert_places(
+    closed: MatRef<'_, f64>,
+    target: &[Complex64],
+    accuracy: f64,
+    formation: f64,
+    what: &str,
+) {
     let n = closed.nrows();
     assert_eq!(
         target.len(),
@@ -249,14 +259,17 @@ pub fn assert_places(closed: MatRef<'_, f64>, target: &[Complex64], accuracy: f6
     );
     let norm = frobenius(closed);
     let scale = target.iter().map(|p| p.norm()).fold(1.0_f64, f64::max);
-    if !(checkable(norm) && scale < CHECK_SCALE_LIMIT) {
+    if !(checkable(norm) && scale < CHECK_SCALE_LIMIT && formation < CHECK_SCALE_LIMIT) {
         return;
     }
     for &lambda in target {
         let Some(sigma) = sigma_min_shifted(closed, lambda) else {
             continue;
         };
-        let solver = 1e3 * (n as f64) * f64::EPSILON * (norm + lambda.norm() * (n as f64).sqrt());
+        let solver = 1e3
+            * (n as f64)
+            * f64::EPSILON
+            * (norm.max(formation) + lambda.norm() * (n as f64).sqrt());
         let bound = accuracy * scale * (1.0 + 1e-9) + solver + ABS_FLOOR;
         assert!(
             sigma <= bound,
