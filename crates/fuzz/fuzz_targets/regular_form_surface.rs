@@ -62,7 +62,10 @@ fn check_regular_form(
     let t_inv = rf.inverse_transform();
     assert!(all_finite(t) && all_finite(t_inv) && all_finite(rf.a_transformed()));
     let (nt, ni, na, nb) = (frobenius(t), frobenius(t_inv), frobenius(a), frobenius(b));
-    if !(checkable(na) && checkable(nb) && checkable(nt * ni * na.max(nb))) {
+    let in_range = [na, nb, nt, ni, nt * ni * na.max(nb)]
+        .iter()
+        .all(|&x| checkable(x));
+    if !in_range {
         return;
     }
     let nf = n as f64;
@@ -207,9 +210,7 @@ fuzz_target!(|input: Input| {
         frobenius(t),
     );
     let nti = frobenius(surface.regular_form().inverse_transform());
-    let in_range = checkable(na)
-        && checkable(nb)
-        && checkable(nc)
+    let in_range = [na, nb, nc, nt, nti].iter().all(|&x| checkable(x))
         && na.max(nb).max(nc) * nt * nti < CHECK_SCALE_LIMIT
         && frobenius(c_bar.as_ref()) < CHECK_SCALE_LIMIT;
     if !in_range {
