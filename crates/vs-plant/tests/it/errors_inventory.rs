@@ -5,7 +5,7 @@
 use nalgebra::SMatrix;
 use vs_design::{Complex64, DesignError};
 use vs_plant::PlantError;
-use vs_plant::block::ElementState;
+use vs_plant::block::{ElementState, ScalarElement};
 use vs_plant::describing_function::{backlash_first_order_fit, first_order_fit};
 use vs_plant::models::PaperAForm;
 use vs_plant::nonlinear::{
@@ -162,4 +162,42 @@ fn hysteresis_constructors_and_states() {
         )),
         "Δm_r"
     );
+}
+
+/// At a corner the two boundaries meet in exact arithmetic but not always in floating point:
+/// here `P_bl = L ∩ B` lies at v = c_l = −24.25 (the intercept c_b = 2.8e-81 moves it by less
+/// than an ulp), where `F_asc` (branch I) gives c_b and `F_desc` (branch L) gives 0. The motion
+/// rule then put the output at 0, and `set_state` refused the state the element had just
+/// reported, as an output below its loop (found by the `nonlinear_elements` fuzz target).
+#[test]
+fn hysteresis_state_at_a_rounded_corner_is_restored() {
+    let params = HysteresisParams::new(HysteresisCoefficients {
+        m_t: 0.0,
+        m_l: 11.75,
+        m_r: 11.75,
+        m_b: 0.0,
+        m_s: 2.0,
+        m_i: 2.0,
+        c_t: 11.75,
+        c_l: -24.25,
+        c_r: 11.75,
+        c_b: 2.7916153622793077e-81,
+    })
+    .unwrap();
+    // The boundaries disagree by rounding at the corner.
+    assert!(params.ascending(-24.25) > params.descending(-24.25));
+    let mut h = Hysteresis::new(params, 11.75, 11.75).unwrap();
+    h.step(11.75);
+    let u = h.step(-24.25);
+    assert!(u.abs() <= 1e-80, "output {u} at the corner");
+    let state = h.state();
+    assert_eq!(h.set_state(state), Ok(()));
+    // A state clearly outside the loop is still refused.
+    assert!(matches!(
+        h.set_state(HysteresisState {
+            input: -24.25,
+            output: 1.0
+        }),
+        Err(PlantError::InitialOutputOutsideLoop { .. })
+    ));
 }

@@ -111,8 +111,13 @@ pub(crate) fn next_output(params: &HysteresisParams, state: HysteresisState, v: 
 fn check_state(params: &HysteresisParams, state: HysteresisState) -> Result<(), PlantError> {
     crate::error::finite("v0", state.input)?;
     crate::error::finite("u0", state.output)?;
-    let lower = params.ascending(state.input);
-    let upper = params.descending(state.input);
+    let ascending = params.ascending(state.input);
+    let descending = params.descending(state.input);
+    // At a corner the two boundaries meet in exact arithmetic, but the branch formulas on
+    // either side may round to F_asc > F_desc there; the motion rule then returns F_desc.
+    // Admit the closed interval between the two, so every state the element reaches is one
+    // it accepts back.
+    let (lower, upper) = (ascending.min(descending), ascending.max(descending));
     if state.output < lower || state.output > upper {
         return Err(PlantError::InitialOutputOutsideLoop {
             input: state.input,
