@@ -161,14 +161,26 @@ pub fn zoh_discretise(
             value: h,
         });
     }
+    // Γ is linear in B, Φ does not depend on it: B h is scaled by a power of two σ (exact) so
+    // that its norm does not exceed max(‖A h‖₁, 1), and Γ is multiplied back by σ. Otherwise a
+    // large ‖B h‖ alone sets the number of squarings, and the squarings amplify the rounding
+    // of the Padé approximant (with A = 0 and ‖B h‖₁ = 1e100, Φ came out as 0 instead of I).
+    let a_norm = one_norm(a) * h;
+    let b_norm = one_norm(b) * h;
+    let sigma = if b_norm > a_norm.max(1.0) {
+        2.0_f64.powi((b_norm / a_norm.max(1.0)).log2().ceil() as i32)
+    } else {
+        1.0
+    };
     let block = Mat::from_fn(n + m, n + m, |i, j| match (i < n, j < n) {
         (true, true) => a[(i, j)] * h,
-        (true, false) => b[(i, j - n)] * h,
+        (true, false) => b[(i, j - n)] * h / sigma,
         _ => 0.0,
     });
     let e = matrix_exponential(block.as_ref())?;
     let phi = e.as_ref().submatrix(0, 0, n, n).to_owned();
-    let gamma = e.as_ref().submatrix(0, n, n, m).to_owned();
+    let gamma = Mat::from_fn(n, m, |i, j| e[(i, n + j)] * sigma);
+    check_finite("matrix exponential", gamma.as_ref())?;
     Ok((phi, gamma))
 }
 

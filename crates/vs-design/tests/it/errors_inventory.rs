@@ -351,6 +351,31 @@ fn erzberger_checks_every_matrix() {
     }
 }
 
+/// A large input matrix alone used to set the number of squarings of the block exponential,
+/// and the squarings amplified the rounding of the Padé approximant: with A = 0 and
+/// B h = 5.5e300, Φ and Γ came out as zero; with the double integrator and B h = [0; 1e10],
+/// Φ's diagonal was 1 − 2.4e-7 (found by the `simulation_config` fuzz target). The results
+/// are now the closed forms, to rounding.
+#[test]
+fn zoh_discretise_with_a_large_input_matrix_is_accurate() {
+    let zero = Mat::<f64>::zeros(2, 2);
+    let b = from_rows("B", &[&[1e300, 0.0], &[0.0, 0.0]]).unwrap();
+    let (phi, gamma) = zoh_discretise(zero.as_ref(), b.as_ref(), 5.5).unwrap();
+    assert_eq!(phi, Mat::<f64>::identity(2, 2));
+    assert!((gamma[(0, 0)] / 5.5e300 - 1.0).abs() < 1e-15);
+    let (a, b) = double_integrator();
+    let b = Mat::<f64>::from_fn(2, 1, |i, _| b[(i, 0)] * 1e10);
+    let (phi, gamma) = zoh_discretise(a.as_ref(), b.as_ref(), 1.0).unwrap();
+    // Φ = [[1, h], [0, 1]], Γ = [h²/2, h] · 1e10.
+    let exact_phi = from_rows("Φ", &[&[1.0, 1.0], &[0.0, 1.0]]).unwrap();
+    assert!((&phi - &exact_phi).norm_max() < 1e-14, "Φ = {phi:?}");
+    assert!(
+        (gamma[(0, 0)] / 0.5e10 - 1.0).abs() < 1e-14,
+        "Γ = {gamma:?}"
+    );
+    assert!((gamma[(1, 0)] / 1e10 - 1.0).abs() < 1e-14, "Γ = {gamma:?}");
+}
+
 /// Finite A and B whose transformed matrix overflows: with B = [1; 1] the QR transform is a
 /// 45° rotation, and M A Mᵀ has the entry 2 · f64::MAX. It was returned as a regular form
 /// with an infinite Ā (found by the `regular_form_surface` fuzz target).
