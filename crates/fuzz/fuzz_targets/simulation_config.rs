@@ -138,7 +138,8 @@ fn rk4(a0: f64, a1: f64, x: Vector2<f64>, u: f64, h: f64) -> Vector2<f64> {
     x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
 }
 
-/// One step of the method, recomputed here, and the relative tolerance of the comparison.
+/// One step of the method, recomputed here, with the relative and the absolute tolerance of
+/// the comparison.
 fn expected_step(
     method: Option<Integrator>,
     a0: f64,
@@ -146,17 +147,17 @@ fn expected_step(
     x: Vector2<f64>,
     u: f64,
     h: f64,
-) -> Option<(Vector2<f64>, f64)> {
+) -> Option<(Vector2<f64>, f64, f64)> {
     // Rounding of the explicit formulas grows with the stages' powers of h A.
     let growth = (1.0 + h * (a0.abs() + a1.abs() + 1.0)).powi(4);
     match method {
-        Some(Integrator::Euler) => Some((x + derivative(a0, a1, x, u) * h, 1e-13 * growth)),
+        Some(Integrator::Euler) => Some((x + derivative(a0, a1, x, u) * h, 1e-13 * growth, 0.0)),
         Some(Integrator::Heun) => {
             let k1 = derivative(a0, a1, x, u);
             let k2 = derivative(a0, a1, x + k1 * h, u);
-            Some((x + (k1 + k2) * (h / 2.0), 1e-13 * growth))
+            Some((x + (k1 + k2) * (h / 2.0), 1e-13 * growth, 0.0))
         }
-        Some(Integrator::Rk4) => Some((rk4(a0, a1, x, u, h), 1e-13 * growth)),
+        Some(Integrator::Rk4) => Some((rk4(a0, a1, x, u, h), 1e-13 * growth, 0.0)),
         None if a0 == 0.0 && a1 == 0.0 => {
             // The exponential is accurate in norm, not entry by entry: with Φ = [[1, h], [0, 1]]
             // and Γ = [h²/2, h] its entries' errors scale with its largest, h²/2 (times the
@@ -164,11 +165,10 @@ fn expected_step(
             let squarings = h.max(2.0).log2() + 1.0;
             let norm = 1.0 + h + h * h / 2.0;
             let normwise = 64.0 * f64::EPSILON * squarings * norm * (x.norm() + u.abs());
-            let scale = x.norm() + h * u.abs() + 1.0;
-            let rel = 1e-13 + normwise / scale;
             Some((
                 Vector2::new(x[0] + h * x[1] + h * h / 2.0 * u, x[1] + h * u),
-                rel,
+                1e-13,
+                normwise,
             ))
         }
         None if h * (a0.abs() + a1.abs() + 1.0) <= 1.0 => {
@@ -176,7 +176,7 @@ fn expected_step(
             for _ in 0..64 {
                 y = rk4(a0, a1, y, u, h / 64.0);
             }
-            Some((y, 1e-8))
+            Some((y, 1e-8, 0.0))
         }
         None => None,
     }
@@ -272,12 +272,12 @@ fn exercise<P: Propagator<2, 1, 2>>(
         assert_eq!(v, held, "controller output at step {step} (ratio {ratio})");
         assert_eq!(state.actuator_output()[0], v, "passthrough actuator");
         let y = state.plant_state();
-        if let Some((expected, rel)) = expected_step(method, a0, a1, x, v, h) {
+        if let Some((expected, rel, abs)) = expected_step(method, a0, a1, x, v, h) {
             let scale = x.norm() + h * v.abs() + expected.norm();
-            if scale.is_finite() && scale < 1e100 && rel.is_finite() {
+            if scale.is_finite() && scale < 1e100 && rel.is_finite() && abs.is_finite() {
                 let err = ((y[0] - expected[0]).powi(2) + (y[1] - expected[1]).powi(2)).sqrt();
                 assert!(
-                    err <= rel * scale + ABS_FLOOR,
+                    err <= rel * scale + abs + ABS_FLOOR,
                     "step {step} ({method:?}, h {h}): state {y:?}, expected {expected:?}"
                 );
             }
@@ -315,12 +315,9 @@ fn check_zoh(input: &Input) {
             );
         }
         if na * h <= 5.0 && n > 0 {
-            // Φ is read off the block exponential of [[A, B], [0, 0]] h, accurate relative to
-            // the norm of the whole block, Γ included.
             let reference = (to_nalgebra(a.as_ref()) * h).exp();
             let err = (to_nalgebra(phi.as_ref()) - &reference).norm();
-            let block = reference.norm().max(1.0) + frobenius(gamma.as_ref());
-            let bound = 1e-10 * (2.0 * na * h).exp() * block;
+            let bound = 1e-10 * (2.0 * na * h).exp() * reference.norm().max(1.0);
             assert!(err <= bound, "Φ differs from nalgebra's e^(Ah) by {err:e}");
         }
     }
