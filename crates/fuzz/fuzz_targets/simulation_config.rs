@@ -29,6 +29,7 @@ use vs_design::dense::from_rows;
 use vs_design::expm::{matrix_exponential, zoh_discretise};
 use vs_fuzz::{ABS_FLOOR, Num, all_finite, dim, distance, frobenius, matrix, product, to_nalgebra};
 use vs_plant::block::LinearSystem;
+use vs_sim::SimError;
 use vs_sim::closed_loop::{ClosedLoop, RunConfig};
 use vs_sim::elements::Passthrough;
 use vs_sim::integrator::Integrator;
@@ -212,15 +213,25 @@ fn exercise<P: Propagator<2, 1, 2>>(
     }
     let traced = lp.run(&config);
     let untraced = lp.run_without_trace(horizon);
-    assert_eq!(
-        traced.is_ok(),
-        untraced.is_ok(),
-        "run and run_without_trace disagree: {:?} / {:?}",
-        traced.as_ref().err(),
-        untraced.as_ref().err()
-    );
-    let (Ok(trace), Ok(last)) = (traced, untraced) else {
-        return;
+    let (trace, last) = match (traced, untraced) {
+        (Ok(trace), Ok(last)) => (trace, last),
+        (Err(_), Err(_)) => return,
+        // `run` also samples the controller at the final instant t_n, which
+        // `run_without_trace` does not reach: only there may the first fail alone.
+        (Err(SimError::NonFiniteState { time, block, .. }), Ok(last)) => {
+            assert_eq!(block, "controller", "run failed alone, in block {block}");
+            assert_eq!(
+                time,
+                last.time(),
+                "run failed alone before the final instant"
+            );
+            return;
+        }
+        (traced, untraced) => panic!(
+            "run and run_without_trace disagree: {:?} / {:?}",
+            traced.err(),
+            untraced.err()
+        ),
     };
     let n_steps = last.step_index();
     assert!(n_steps >= 1 && (n_steps as f64) <= steps_estimate.max(1.0) + 1.0);
@@ -267,7 +278,10 @@ fn exercise<P: Propagator<2, 1, 2>>(
         };
         let v = state.controller_output()[0];
         if step % ratio == 0 {
-            held = -k * (c * x[0] + x[1]).signum();
+            let s = c * x[0] + x[1];
+            // On s = ±0 the sign law's output depends on the sign of zero, which C x (of an
+            // explicit block) and the state itself (exact ZOH) may not share.
+            held = if s == 0.0 { v } else { -k * s.signum() };
         }
         assert_eq!(v, held, "controller output at step {step} (ratio {ratio})");
         assert_eq!(state.actuator_output()[0], v, "passthrough actuator");
