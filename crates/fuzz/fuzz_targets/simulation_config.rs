@@ -159,16 +159,17 @@ fn expected_step(
             Some((x + (k1 + k2) * (h / 2.0), 1e-13 * growth, 0.0))
         }
         Some(Integrator::Rk4) => Some((rk4(a0, a1, x, u, h), 1e-13 * growth, 0.0)),
-        // Beyond h = 1e6 the block exponential of the double integrator (nilpotent, of norm
-        // h) is over-scaled by `matrix_exponential` and loses all accuracy, an open finding
-        // (see the README); the loop's steps are checked below that.
+        // The block exponential of the double integrator (nilpotent, of norm ~h) is
+        // over-scaled by `matrix_exponential`: its 2^s ≈ h/θ₁₃ squarings amplify the rounding
+        // of the Padé approximant by as much (an open finding, see the README), on top of an
+        // error that scales with the largest entry h²/2. Steps are checked to that bound, and
+        // only up to h = 1e6, beyond which the result has no accuracy left.
         None if a0 == 0.0 && a1 == 0.0 && h <= 1e6 => {
-            // The exponential is accurate in norm, not entry by entry: with Φ = [[1, h], [0, 1]]
-            // and Γ = [h²/2, h] its entries' errors scale with its largest, h²/2 (times the
-            // number of squarings), which matters for an absurdly long step.
             let squarings = h.max(2.0).log2() + 1.0;
+            let amplification = (2.0 * h / 5.37).max(1.0);
             let norm = 1.0 + h + h * h / 2.0;
-            let normwise = 64.0 * f64::EPSILON * squarings * norm * (x.norm() + u.abs());
+            let normwise =
+                64.0 * f64::EPSILON * amplification * squarings * norm * (x.norm() + u.abs());
             Some((
                 Vector2::new(x[0] + h * x[1] + h * h / 2.0 * u, x[1] + h * u),
                 1e-13,

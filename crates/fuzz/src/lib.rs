@@ -173,15 +173,26 @@ pub fn poles(requests: &[PoleRequest], max: usize) -> Vec<Complex64> {
     out
 }
 
-/// Frobenius norm, computed here (not by the library).
+/// Frobenius norm, computed here (not by the library), scaled by the largest entry so that
+/// neither tiny nor huge entries underflow or overflow in the squares.
 pub fn frobenius(m: MatRef<'_, f64>) -> f64 {
+    let mut largest = 0.0_f64;
+    for j in 0..m.ncols() {
+        for i in 0..m.nrows() {
+            largest = largest.max(m[(i, j)].abs());
+        }
+    }
+    if largest == 0.0 || !largest.is_finite() {
+        return largest;
+    }
     let mut sum = 0.0;
     for j in 0..m.ncols() {
         for i in 0..m.nrows() {
-            sum += m[(i, j)] * m[(i, j)];
+            let x = m[(i, j)] / largest;
+            sum += x * x;
         }
     }
-    sum.sqrt()
+    largest * sum.sqrt()
 }
 
 /// Whether every entry is finite.
