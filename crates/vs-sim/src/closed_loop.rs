@@ -190,7 +190,12 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
         add("v", M);
         add("u", M);
         names.extend(diagnostic_names.iter().map(|n| (*n).to_owned()));
-        let mut trace = Trace::with_capacity(names, n_steps / config.decimation + 1);
+        // Reserve at most a million rows up front: a long horizon grows the trace as it runs
+        // instead of asking for its whole size before the first step (an allocation that
+        // large would abort the process rather than fail).
+        const MAX_RESERVED_ROWS: usize = 1 << 20;
+        let rows = (n_steps / config.decimation + 1).min(MAX_RESERVED_ROWS);
+        let mut trace = Trace::with_capacity(names, rows);
         let mut row = vec![0.0; trace.names().len()];
         let mut diagnostics = vec![0.0; diagnostic_names.len()];
 
