@@ -179,6 +179,13 @@ fn absolute_tolerance(
         None => 10.0 * n * n * f64::EPSILON,
     };
     let scale = frobenius(a).hypot(frobenius(b));
+    if !scale.is_finite() {
+        // Entries near f64::MAX: the rank decisions would use an infinite tolerance and
+        // report no controllable subspace at all.
+        return Err(DesignError::Overflow {
+            what: "‖[A B]‖_F"
+        });
+    }
     Ok(rel * scale.max(f64::MIN_POSITIVE))
 }
 

@@ -84,6 +84,14 @@ pub enum DesignError {
         /// Its value.
         value: f64,
     },
+    /// A quantity formed from finite input overflows the floating-point range.
+    #[error(
+        "{what} overflows the floating-point range; rescale the model (e.g. the units of its states)"
+    )]
+    Overflow {
+        /// What overflowed (e.g. `‖[A B]‖_F`).
+        what: &'static str,
+    },
     /// A tolerance or limit in an options struct is out of range.
     #[error("option {name} must be {requirement}, found {value}")]
     InvalidOption {

@@ -184,6 +184,29 @@ fn state_space_constructors() {
 fn controllability_functions() {
     let (a, b) = double_integrator();
     let opts = RankOptions::default();
+    // Finite entries near f64::MAX: ‖[A B]‖ overflows, and so would the tolerance; refused
+    // rather than reported as "nothing controllable".
+    let huge = mat(&[&[f64::MAX, f64::MAX], &[f64::MAX, -f64::MAX]]);
+    let unit = mat(&[&[1.0], &[0.0]]);
+    assert_eq!(
+        kalman_decomposition(huge.as_ref(), unit.as_ref(), &opts).map(|_| ()),
+        Err(DesignError::Overflow {
+            what: "‖[A B]‖_F"
+        })
+    );
+    assert!(matches!(
+        controllability(huge.as_ref(), unit.as_ref(), &opts),
+        Err(DesignError::Overflow { .. })
+    ));
+    assert!(matches!(
+        place_poles(
+            huge.as_ref(),
+            unit.as_ref(),
+            &real(&[-1.0, -2.0]),
+            &PlacementOptions::default()
+        ),
+        Err(DesignError::Overflow { .. })
+    ));
     let bad_tolerance = RankOptions {
         relative_tolerance: Some(f64::NAN),
     };
