@@ -110,11 +110,7 @@ pub fn matrix_exponential(a: MatRef<'_, f64>) -> Result<Mat<f64>, DesignError> {
             return Ok(result);
         }
     }
-    let squarings = if norm > THETA_13 {
-        ((norm / THETA_13).log2().ceil() as i32).clamp(0, MAX_SQUARINGS)
-    } else {
-        0
-    };
+    let squarings = squarings_13(a, norm);
     let scale = 2.0_f64.powi(-squarings);
     let scaled = Mat::from_fn(n, n, |i, j| a[(i, j)] * scale);
     let mut result = pade_13(scaled.as_ref())?;
@@ -182,6 +178,70 @@ pub fn zoh_discretise(
     let gamma = Mat::from_fn(n, m, |i, j| e[(i, n + j)] * sigma);
     check_finite("matrix exponential", gamma.as_ref())?;
     Ok((phi, gamma))
+}
+
+/// |c₂₇|, the leading coefficient of the backward error series of r₁₃:
+/// (13!)² / (26! 27!).
+const PADE_13_ERROR_COEFFICIENT: f64 = 8.829_961_602_018_678e-36;
+
+/// The number of squarings for the degree-13 approximant, after Al-Mohy and Higham (2009),
+/// "A new scaling and squaring algorithm for the matrix exponential", Algorithm 5.1.
+///
+/// The classical choice `⌈log₂(‖A‖₁/θ₁₃)⌉` over-scales a matrix whose norm is large but whose
+/// powers are small (nilpotent or strongly non-normal: `[[0, 1e10], [0, 0]]` squared 31
+/// times lost 2.4e-7 on the diagonal, and from 1e100 gave the zero matrix). The scaling is
+/// taken from `η = min(max(d₆, d₈), max(d₈, d₁₀))` with `d_k = ‖A^k‖₁^{1/k}`, plus the
+/// extra squarings ℓ that keep the rounding of the approximant at unit roundoff
+/// (`|c₂₇| ‖|2⁻ˢA|²⁷‖₁ / ‖2⁻ˢA‖₁ ≤ u`), and never more than the classical choice.
+fn squarings_13(a: MatRef<'_, f64>, norm: f64) -> i32 {
+    if norm <= THETA_13 {
+        return 0;
+    }
+    let classical = ((norm / THETA_13).log2().ceil() as i32).clamp(0, MAX_SQUARINGS);
+    let a2 = a * a;
+    let a4 = &a2 * &a2;
+    let a6 = &a4 * &a2;
+    let d = |m: &Mat<f64>, k: i32| one_norm(m.as_ref()).powf(1.0 / f64::from(k));
+    let (d6, d8, d10) = (d(&a6, 6), d(&(&a4 * &a4), 8), d(&(&a4 * &a6), 10));
+    let eta = d6.max(d8).min(d8.max(d10));
+    if !eta.is_finite() {
+        return classical;
+    }
+    let base = if eta > THETA_13 {
+        ((eta / THETA_13).log2().ceil() as i32).clamp(0, MAX_SQUARINGS)
+    } else {
+        0
+    };
+    // ‖|2⁻ˢA|²⁷‖₁ = max over columns of eᵀ |2⁻ˢA|²⁷, by 27 row-vector products (no overflow
+    // of the scaled powers unless the bound itself is out of range).
+    let scale = 2.0_f64.powi(-base);
+    let n = a.nrows();
+    let mut w = vec![1.0_f64; n];
+    let mut next = vec![0.0_f64; n];
+    for _ in 0..27 {
+        for (j, out) in next.iter_mut().enumerate() {
+            *out = w
+                .iter()
+                .enumerate()
+                .map(|(i, wi)| wi * (a[(i, j)] * scale).abs())
+                .sum();
+        }
+        core::mem::swap(&mut w, &mut next);
+    }
+    let power_norm = w.iter().copied().fold(0.0, f64::max);
+    let alpha = PADE_13_ERROR_COEFFICIENT * power_norm / (norm * scale);
+    let unit_roundoff = f64::EPSILON / 2.0;
+    let extra = if alpha > unit_roundoff {
+        let l = (alpha / unit_roundoff).log2() / 26.0;
+        if l.is_finite() {
+            l.ceil() as i32
+        } else {
+            MAX_SQUARINGS
+        }
+    } else {
+        0
+    };
+    base.saturating_add(extra).min(classical)
 }
 
 /// The induced 1-norm (largest absolute column sum).
@@ -355,6 +415,51 @@ mod tests {
         let g = (lambda * t).exp();
         let exact = mat(&[&[g, g * t], &[0.0, g]]);
         assert!(max_abs_diff(e.as_ref(), exact.as_ref()) < 1e-15);
+    }
+
+    #[test]
+    fn large_non_normal_matrices_are_not_over_scaled() {
+        // Upper triangular [[a, b], [0, d]]: e^A = [[e^a, b (e^a − e^d)/(a − d)], [0, e^d]],
+        // and for a = d = 0 (nilpotent) e^A = I + A. The norm is b, the powers stay small.
+        // Nilpotent: no squaring at all, exact to rounding while the approximant's terms
+        // (b₁ b ≈ 3e16 b) are representable, a typed refusal beyond (before: 2.4e-7 off at
+        // b = 1e10, the zero matrix from 1e100).
+        assert!(matches!(
+            matrix_exponential(mat(&[&[0.0, 1e300], &[0.0, 0.0]]).as_ref()),
+            Err(DesignError::NonFinite { .. })
+        ));
+        for b in [1e3, 1e10, 1e100, 1e250] {
+            let e = matrix_exponential(mat(&[&[0.0, b], &[0.0, 0.0]]).as_ref()).unwrap();
+            assert_eq!(e[(1, 0)], 0.0, "b = {b:e}");
+            assert!((e[(0, 0)] - 1.0).abs() <= 2.0 * f64::EPSILON, "b = {b:e}");
+            assert!((e[(1, 1)] - 1.0).abs() <= 2.0 * f64::EPSILON, "b = {b:e}");
+            assert!(
+                (e[(0, 1)] / b - 1.0).abs() <= 4.0 * f64::EPSILON,
+                "b = {b:e}"
+            );
+        }
+        // Non-normal with distinct eigenvalues: 3 squarings at b = 1e10 and 7 at 1e20 (the
+        // classical choice: 31 and 65), entrywise accurate. Beyond that the squarings still
+        // grow like log₂ d₆ and the error with them (measured: 1e-10 at b = 1e50, 2e-4 at
+        // 1e100; see docs/numerical-limits.md).
+        for b in [1e3, 1e10, 1e20] {
+            let e = matrix_exponential(mat(&[&[-1.0, b], &[0.0, -2.0]]).as_ref()).unwrap();
+            let (ea, ed) = ((-1.0_f64).exp(), (-2.0_f64).exp());
+            let exact = [(e[(0, 0)], ea), (e[(1, 1)], ed), (e[(0, 1)], b * (ea - ed))];
+            for (got, want) in exact {
+                assert!(
+                    (got / want - 1.0).abs() < 1e-13,
+                    "b = {b:e}: {got} vs {want}"
+                );
+            }
+            assert_eq!(e[(1, 0)], 0.0);
+        }
+        // The scaling never exceeds the classical one and vanishes for the nilpotent case.
+        let nilpotent = mat(&[&[0.0, 1e10], &[0.0, 0.0]]);
+        assert_eq!(squarings_13(nilpotent.as_ref(), 1e10), 0);
+        let normal = mat(&[&[-40.0, 0.0], &[0.0, -30.0]]);
+        let classical = (40.0 / THETA_13).log2().ceil() as i32;
+        assert_eq!(squarings_13(normal.as_ref(), 40.0), classical);
     }
 
     #[test]
