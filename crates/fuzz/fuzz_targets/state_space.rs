@@ -44,6 +44,7 @@ fn admissible(e: &DesignError) -> bool {
             name: "relative_tolerance",
             ..
         } | DesignError::NoConvergence { .. }
+            | DesignError::Overflow { .. }
     )
 }
 
