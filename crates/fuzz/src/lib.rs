@@ -203,14 +203,10 @@ pub fn all_finite(m: MatRef<'_, f64>) -> bool {
 /// `‖X − Y‖_F` for two matrices of the same shape.
 pub fn distance(x: MatRef<'_, f64>, y: MatRef<'_, f64>) -> f64 {
     assert_eq!((x.nrows(), x.ncols()), (y.nrows(), y.ncols()));
-    let mut sum = 0.0;
-    for j in 0..x.ncols() {
-        for i in 0..x.nrows() {
-            let d = x[(i, j)] - y[(i, j)];
-            sum += d * d;
-        }
-    }
-    sum.sqrt()
+    // Through the scaled norm: two matrices of size 1e177 differing in the last digits must not
+    // give an infinite distance from the squares of their differences.
+    let difference = Mat::from_fn(x.nrows(), x.ncols(), |i, j| x[(i, j)] - y[(i, j)]);
+    frobenius(difference.as_ref())
 }
 
 /// Plain triple-loop product, independent of faer's kernels.
@@ -222,20 +218,36 @@ pub fn product(x: MatRef<'_, f64>, y: MatRef<'_, f64>) -> Mat<f64> {
 }
 
 /// Smallest singular value of `M − λ I` by nalgebra's complex SVD (`None` if it does not
-/// converge). Zero exactly when λ is an eigenvalue of M; by Weyl's inequality it is at most
-/// `‖E‖₂ + |λ − μ|` when μ is an exact eigenvalue of `M + E`.
+/// converge, or if the entries are beyond 1e150, where the reference SVD itself overflows and
+/// panics with a NaN singular value). Zero exactly when λ is an eigenvalue of M; by Weyl's
+/// inequality it is at most `‖E‖₂ + |λ − μ|` when μ is an exact eigenvalue of `M + E`.
 pub fn sigma_min_shifted(m: MatRef<'_, f64>, lambda: Complex64) -> Option<f64> {
     let n = m.nrows();
     if n == 0 {
         return None;
     }
+    const REFERENCE_RANGE: f64 = 1e150;
+    let in_range = |x: f64| x.is_finite() && x.abs() <= REFERENCE_RANGE;
+    let entries_in_range = (0..m.ncols()).all(|j| (0..n).all(|i| in_range(m[(i, j)])));
+    if !(entries_in_range && in_range(lambda.re) && in_range(lambda.im)) {
+        return None;
+    }
+    // Entries below 1e-100 of the largest are flushed to zero: nalgebra's SVD produced a NaN
+    // singular value (and panicked) on a matrix mixing 5e25 with 4e-120. The change is at most
+    // n · 1e-100 · max in norm, so by Weyl's inequality σ_min moves by no more than that,
+    // far below every bound the targets compare it with.
+    let largest = (0..m.ncols())
+        .flat_map(|j| (0..n).map(move |i| (i, j)))
+        .map(|(i, j)| m[(i, j)].abs())
+        .fold(lambda.norm(), f64::max);
+    let flush = |x: f64| if x.abs() < 1e-100 * largest { 0.0 } else { x };
     let shifted = DMatrix::<Complex64>::from_fn(n, m.ncols(), |i, j| {
         let diag = if i == j {
             lambda
         } else {
             Complex64::new(0.0, 0.0)
         };
-        Complex64::new(m[(i, j)], 0.0) - diag
+        Complex64::new(flush(m[(i, j)]), 0.0) - diag
     });
     let svd = nalgebra::linalg::SVD::try_new(shifted, false, false, f64::EPSILON, 10_000)?;
     svd.singular_values.iter().copied().reduce(f64::min)
