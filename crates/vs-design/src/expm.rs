@@ -198,6 +198,9 @@ fn squarings_13(a: MatRef<'_, f64>, norm: f64) -> i32 {
         return 0;
     }
     let classical = ((norm / THETA_13).log2().ceil() as i32).clamp(0, MAX_SQUARINGS);
+    // The powers of the unscaled A are formed here only for the d_k; `pade_13` forms those of
+    // 2⁻ˢA again rather than rescaling these, because A⁶ can overflow where (2⁻ˢA)⁶ does not
+    // (an infinite d_k falls back to the classical count below).
     let a2 = a * a;
     let a4 = &a2 * &a2;
     let a6 = &a4 * &a2;
