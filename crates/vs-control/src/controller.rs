@@ -62,10 +62,11 @@ pub trait Controller {
     /// Returns the controller to its initial memory (observer state, previous sample).
     fn reset(&mut self);
 
-    /// Names of the internal signals exposed by [`Controller::diagnostics`] (e.g. `"S"`).
-    /// The default exposes none.
-    fn diagnostic_names(&self) -> &'static [&'static str] {
-        &[]
+    /// Names of the internal signals exposed by [`Controller::diagnostics`] (e.g. `"S1"`),
+    /// one per channel for any number of channels. A simulator asks once per run, before
+    /// the loop, and never inside it; the default exposes none.
+    fn diagnostic_names(&self) -> Vec<String> {
+        Vec::new()
     }
 
     /// Writes the internal signals of the last update, one per name of
@@ -103,8 +104,8 @@ mod tests {
             self.integral = 0.0;
             self.last_error = 0.0;
         }
-        fn diagnostic_names(&self) -> &'static [&'static str] {
-            &["error"]
+        fn diagnostic_names(&self) -> Vec<String> {
+            vec!["error".to_owned()]
         }
         fn diagnostics(&self, out: &mut [f64]) {
             out[0] = self.last_error;
@@ -132,6 +133,6 @@ mod tests {
         assert_eq!(out[0], 1.0);
         c.reset();
         assert_eq!(c.update(&m)[0], 2.5);
-        assert_eq!(c.diagnostic_names(), &["error"]);
+        assert_eq!(c.diagnostic_names(), ["error"]);
     }
 }

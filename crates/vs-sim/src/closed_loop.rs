@@ -189,7 +189,8 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
         add("ym", P);
         add("v", M);
         add("u", M);
-        names.extend(diagnostic_names.iter().map(|n| (*n).to_owned()));
+        let n_diagnostics = diagnostic_names.len();
+        names.extend(diagnostic_names);
         // Reserve at most a million rows up front: a long horizon grows the trace as it runs
         // instead of asking for its whole size before the first step (an allocation that
         // large would abort the process rather than fail).
@@ -197,7 +198,7 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
         let rows = (n_steps / config.decimation + 1).min(MAX_RESERVED_ROWS);
         let mut trace = Trace::with_capacity(names, rows);
         let mut row = vec![0.0; trace.names().len()];
-        let mut diagnostics = vec![0.0; diagnostic_names.len()];
+        let mut diagnostics = vec![0.0; n_diagnostics];
 
         for k in 0..=n_steps {
             let t = state.time();

@@ -16,10 +16,6 @@ use nalgebra::{SMatrix, SVector};
 
 use crate::{ControlError, Controller, LoopMeasurement};
 
-/// Names of the diagnostics: the gain, then S1…S8 (controllers with more than eight inputs
-/// expose the first eight).
-const DIAGNOSTIC_NAMES: [&str; 9] = ["k", "S1", "S2", "S3", "S4", "S5", "S6", "S7", "S8"];
-
 /// The switching function σ applied component-wise to S.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SwitchingFunction {
@@ -279,11 +275,11 @@ impl<const N: usize, const M: usize, const Q: usize, const ND: usize> Controller
         ModelFollowingController::reset(self);
     }
 
-    fn diagnostic_names(&self) -> &'static [&'static str] {
-        // 1 + min(M, 8) ≤ 9 names always exist; the fallback is never taken.
-        DIAGNOSTIC_NAMES
-            .get(..1 + M.min(8))
-            .unwrap_or(&DIAGNOSTIC_NAMES)
+    /// The gain `k`, then `S1 … SM`, one per channel.
+    fn diagnostic_names(&self) -> Vec<String> {
+        std::iter::once("k".to_owned())
+            .chain((1..=M).map(|i| format!("S{i}")))
+            .collect()
     }
 
     fn diagnostics(&self, out: &mut [f64]) {

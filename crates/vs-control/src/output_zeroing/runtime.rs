@@ -62,20 +62,8 @@ pub(crate) struct ObserverMatrices<const K: usize, const M: usize> {
     pub(crate) initial_estimate: SVector<f64, K>,
 }
 
-/// Channel diagnostics first (`y_hat`, `Psi`, `phi0`, `u_hat`, `k` per output), then `x1_hat`.
-const NAMES_1: [&str; 13] = [
-    "y_hat1", "Psi1", "phi0_1", "u_hat1", "k1", "x1_hat1", "x1_hat2", "x1_hat3", "x1_hat4",
-    "x1_hat5", "x1_hat6", "x1_hat7", "x1_hat8",
-];
-const NAMES_2: [&str; 18] = [
-    "y_hat1", "Psi1", "phi0_1", "u_hat1", "k1", "y_hat2", "Psi2", "phi0_2", "u_hat2", "k2",
-    "x1_hat1", "x1_hat2", "x1_hat3", "x1_hat4", "x1_hat5", "x1_hat6", "x1_hat7", "x1_hat8",
-];
-const NAMES_3: [&str; 23] = [
-    "y_hat1", "Psi1", "phi0_1", "u_hat1", "k1", "y_hat2", "Psi2", "phi0_2", "u_hat2", "k2",
-    "y_hat3", "Psi3", "phi0_3", "u_hat3", "k3", "x1_hat1", "x1_hat2", "x1_hat3", "x1_hat4",
-    "x1_hat5", "x1_hat6", "x1_hat7", "x1_hat8",
-];
+/// Per-channel diagnostics, in order, with the 1-based channel number appended.
+const CHANNEL_NAMES: [&str; PER_CHANNEL] = ["y_hat", "Psi", "phi0_", "u_hat", "k"];
 /// Most x1 estimates exposed as diagnostics.
 const MAX_X1_DIAGNOSTICS: usize = 8;
 /// Values per channel in the diagnostics.
@@ -195,23 +183,15 @@ impl<const K: usize, const M: usize, Law: ZeroingLaw<M>> Controller
         self.law.reset();
     }
 
-    // Invariant: `len = PER_CHANNEL · M + min(K, MAX_X1_DIAGNOSTICS)`, which for each M of
-    // the arms is at most the length `PER_CHANNEL · M + MAX_X1_DIAGNOSTICS` of its list.
-    #[allow(clippy::indexing_slicing)]
-    fn diagnostic_names(&self) -> &'static [&'static str] {
-        let len = PER_CHANNEL * M + K.min(MAX_X1_DIAGNOSTICS);
-        match M {
-            1 => &NAMES_1[..len],
-            2 => &NAMES_2[..len],
-            3 => &NAMES_3[..len],
-            _ => &[],
-        }
+    /// Channel diagnostics first (`y_hat`, `Psi`, `phi0_`, `u_hat`, `k` per output, e.g.
+    /// `y_hat1`, `phi0_2`), then the first [`MAX_X1_DIAGNOSTICS`] entries of `x1_hat`.
+    fn diagnostic_names(&self) -> Vec<String> {
+        let channels = (1..=M).flat_map(|i| CHANNEL_NAMES.iter().map(move |n| format!("{n}{i}")));
+        let estimates = (1..=K.min(MAX_X1_DIAGNOSTICS)).map(|i| format!("x1_hat{i}"));
+        channels.chain(estimates).collect()
     }
 
     fn diagnostics(&self, out: &mut [f64]) {
-        if !(1..=3).contains(&M) {
-            return;
-        }
         let gain = self.law.last_gain();
         let channels = self
             .last_y_hat
