@@ -22,9 +22,9 @@ use vs_control::model_following::UncertainPlant;
 use vs_design::Mat;
 use vs_design::dense::from_static;
 use vs_design::expm::zoh_discretise;
-use vs_plant::models::paper_a::PAPER_A_D;
+use vs_papers::paper_a::printed::PAPER_A_D;
+use vs_papers::paper_a::scenario::{PaperAConfig, paper_a_design, printed_model, printed_plant};
 use vs_sim::SimError;
-use vs_sim::scenarios::paper_a::{PaperAConfig, paper_a_design, printed_model, printed_plant};
 
 /// A step signal `before` for `t < time`, `after` from `time` on.
 #[derive(Debug, Clone, Copy, PartialEq)]

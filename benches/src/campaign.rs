@@ -9,8 +9,8 @@
 
 use rayon::ThreadPoolBuilder;
 use rayon::prelude::*;
+use vs_papers::paper_a::scenario::PaperALoop;
 use vs_sim::SimError;
-use vs_sim::scenarios::paper_a::PaperALoop;
 
 /// The horizon of one run, T = 2 s.
 pub const RUN_HORIZON: f64 = 2.0;

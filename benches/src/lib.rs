@@ -1,5 +1,5 @@
 //! Shared set-ups for the criterion benchmarks of the workspace: paper A's closed loop in
-//! its library forms (exact ZOH as built by `vs_sim::scenarios::paper_a`, RK4, with an
+//! its library forms (exact ZOH as built by `vs_papers::paper_a::scenario`, RK4, with an
 //! actuator backlash), a hand-written straight-line baseline of the same loop (dense, and with the system's
 //! structural zeros left out), a seeded
 //! campaign of paper-A runs, and seeded random pairs (A, B) for the design benchmarks.

@@ -1,23 +1,23 @@
 //! Paper A's closed loop (section 6 of paper A: printed A_p, B_p, D, reference model
 //! A_m, B_m, the VSMFC of eqs A.5–A.10) in the forms the benchmarks compare: exact ZOH (the
-//! scenario of `vs_sim::scenarios::paper_a`), both LTI blocks integrated by RK4, and exact
+//! scenario of `vs_papers::paper_a::scenario`), both LTI blocks integrated by RK4, and exact
 //! ZOH with a backlash element in the actuator path.
 
 use nalgebra::{SMatrix, SVector};
 use vs_control::model_following::ModelFollowingController;
 use vs_design::dense::from_static;
 use vs_design::{Mat, StateSpace};
+use vs_papers::paper_a::printed::PAPER_A_D;
+use vs_papers::paper_a::scenario::{
+    PaperAConfig, PaperALoop, paper_a_design, paper_a_loop, printed_model, printed_plant,
+};
 use vs_plant::block::LinearSystem;
-use vs_plant::models::paper_a::PAPER_A_D;
 use vs_plant::nonlinear::Backlash;
 use vs_sim::SimError;
 use vs_sim::closed_loop::ClosedLoop;
 use vs_sim::elements::Passthrough;
 use vs_sim::integrator::Integrator;
 use vs_sim::propagator::{ExactZoh, ExplicitBlock};
-use vs_sim::scenarios::paper_a::{
-    PaperAConfig, PaperALoop, paper_a_design, paper_a_loop, printed_model, printed_plant,
-};
 use vs_sim::signals::LoadDisturbance;
 
 /// Paper A's loop with plant and model integrated by classical RK4 at the configuration's

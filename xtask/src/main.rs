@@ -1,16 +1,9 @@
-//! `cargo xtask`: project automation. One module per command; `reproduce` is the only one.
-
-// A binary has no public API: `pub` marks what a module offers to its siblings.
-#![allow(unreachable_pub)]
-// A build tool, not library code: it may index directly and panic on a broken invariant.
-#![allow(clippy::indexing_slicing, clippy::panic)]
-
-mod plot;
-mod report;
-mod reproduce;
-mod summary;
+//! `cargo xtask`: project automation, argument parsing only. `reproduce` calls into
+//! `vs-papers`, which holds the reproduction.
 
 use std::process::ExitCode;
+
+use vs_papers::reproduce::{Only, Options, run};
 
 const USAGE: &str = "usage: cargo xtask reproduce [--check] [--quick] [--only paper-a|paper-b]
 
@@ -21,6 +14,36 @@ const USAGE: &str = "usage: cargo xtask reproduce [--check] [--quick] [--only pa
   --quick            shorter horizons and coarser sweeps, for iteration (not with --check)
   --only SECTION     paper-a or paper-b only";
 
+/// Parses the arguments after `reproduce`.
+fn parse(args: &[String]) -> Result<Options, String> {
+    let mut options = Options {
+        check: false,
+        quick: false,
+        only: Only::Both,
+    };
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--check" => options.check = true,
+            "--quick" => options.quick = true,
+            "--only" => {
+                options.only = match it.next().map(String::as_str) {
+                    Some("paper-a") => Only::PaperA,
+                    Some("paper-b") => Only::PaperB,
+                    other => {
+                        return Err(format!("--only takes paper-a or paper-b, found {other:?}"));
+                    }
+                }
+            }
+            other => return Err(format!("unknown option `{other}`")),
+        }
+    }
+    if options.check && options.quick {
+        return Err("--check compares full runs; it cannot be combined with --quick".into());
+    }
+    Ok(options)
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some((command, rest)) = args.split_first() else {
@@ -28,8 +51,8 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     };
     match command.as_str() {
-        "reproduce" => match reproduce::Options::parse(rest) {
-            Ok(options) => match reproduce::run(&options) {
+        "reproduce" => match parse(rest) {
+            Ok(options) => match run(&options) {
                 Ok(code) => code,
                 Err(e) => {
                     eprintln!("cargo xtask reproduce: {e}");

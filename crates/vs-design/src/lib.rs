@@ -1,6 +1,8 @@
 //! Design-time numerics for variable-structure (sliding-mode) control, on faer.
 //!
 //! - [`StateSpace`]: a validated LTI model.
+//! - [`augmentation`]: integral augmentation of a plant for tracking without steady-state
+//!   error.
 //! - [`controllability`]: staircase (Kalman) decomposition, controllability-matrix rank, PBH
 //!   tests, and their observability duals.
 //! - [`placement`]: pole placement by state feedback (single-input, robust multi-input, partially
@@ -26,6 +28,7 @@
 //! # Ok::<(), vs_design::DesignError>(())
 //! ```
 
+pub mod augmentation;
 pub mod controllability;
 pub mod dense;
 mod error;

@@ -10,8 +10,6 @@
 //! - [`closed_loop`]: the sampled loop of both papers (reference model, controller at its own
 //!   period with held output, actuator, plant, sensor).
 //! - [`trace`]: decimated columnar traces and their CSV form.
-//! - [`scenarios`]: the closed loops of the papers, shared by tests, benchmarks and the
-//!   reproduction.
 //! - [`metrics`]: reaching time, sliding band, switching frequency, chattering, tracking
 //!   error integrals, settling time.
 //! - [`monte_carlo`]: reproducible parallel campaigns over sampled parameters, and the
@@ -75,7 +73,6 @@ pub mod integrator;
 pub mod metrics;
 pub mod monte_carlo;
 pub mod propagator;
-pub mod scenarios;
 pub mod signals;
 pub mod trace;
 

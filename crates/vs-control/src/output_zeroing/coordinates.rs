@@ -15,7 +15,7 @@ use faer::{Mat, MatRef};
 use vs_design::dense::inverse;
 use vs_design::{DesignError, StateSpace};
 
-use super::plant_check::{PlantCheck, check_assumption_2_1};
+use super::plant_check::{PlantCheck, check_output_zeroing_plant};
 use crate::ControlError;
 
 /// Reciprocal condition of `[N; C]` below which it counts as singular.
@@ -40,11 +40,11 @@ impl OutputCoordinates {
     /// The coordinates with N an orthonormal basis of the complement of C's rows.
     ///
     /// # Errors
-    /// The errors of [`check_assumption_2_1`]; [`ControlError::Design`] if the SVD fails.
+    /// The errors of [`check_output_zeroing_plant`]; [`ControlError::Design`] if the SVD fails.
     pub fn new(sys: &StateSpace) -> Result<Self, ControlError> {
         // Checked first: it refuses more outputs than states (CB is then singular) before
         // n − m is formed.
-        check_assumption_2_1(sys)?;
+        check_output_zeroing_plant(sys)?;
         let c = sys.c();
         let (m, n) = (c.nrows(), c.ncols());
         let svd = c.svd().map_err(|_| DesignError::NoConvergence {
@@ -58,14 +58,14 @@ impl OutputCoordinates {
     /// The coordinates with a given complement N ((n − m) × n).
     ///
     /// # Errors
-    /// The errors of [`check_assumption_2_1`]; [`ControlError::Design`] for an N of the wrong
+    /// The errors of [`check_output_zeroing_plant`]; [`ControlError::Design`] for an N of the wrong
     /// shape or with a non-finite entry; [`ControlError::SingularTransformation`] when
     /// `[N; C]` is singular.
     pub fn with_complement(
         sys: &StateSpace,
         complement: MatRef<'_, f64>,
     ) -> Result<Self, ControlError> {
-        let check = check_assumption_2_1(sys)?;
+        let check = check_output_zeroing_plant(sys)?;
         let (n, m) = (sys.n_states(), sys.n_inputs());
         let k = n - m;
         if complement.nrows() != k || complement.ncols() != n {

@@ -35,7 +35,7 @@ pub use design::{OutputZeroingDesign, OutputZeroingOptions, design_output_zeroin
 pub use envelope::HysteresisEnvelope;
 pub use mimo::MimoHysteresisLaw;
 pub use observer::{ObserverInfluence, ReducedOrderObserver};
-pub use plant_check::{PlantCheck, check_assumption_2_1};
+pub use plant_check::{PlantCheck, check_output_zeroing_plant};
 pub use runtime::{LawInputs, OutputZeroingController, ZeroingLaw};
 pub use sensor_only::SensorOnlyLaw;
 pub use siso::SisoHysteresisLaw;

@@ -1,7 +1,7 @@
-//! Paper B's Assumption 2.1: a square plant `ẋ = A x + B u`, `y = C x` admits a stable
+//! The plant condition of sliding-mode output zeroing (Assumption 2.1 of Parlangeli and Corradini, IEEE TAC 2005): a square plant `ẋ = A x + B u`, `y = C x` admits a stable
 //! sliding motion on `y = 0` driven by output information only when i) `det(CB) ≠ 0` and
 //! ii) every invariant zero of (A, B, C) lies in the open left half-plane (Edwards and
-//! Spurgeon's conditions, the paper's reference \[22\]). [`check_assumption_2_1`] checks both
+//! Spurgeon's conditions, the paper's reference \[22\]). [`check_output_zeroing_plant`] checks both
 //! and refuses a plant that fails one, naming which.
 
 use vs_design::dense::{eigenvalues, inverse};
@@ -30,11 +30,11 @@ pub struct PlantCheck {
 /// - [`ControlError::SingularOutputInputMatrix`] when `det(CB) = 0` (condition i));
 /// - [`ControlError::NonMinimumPhase`] naming the first invariant zero with `Re z ≥ 0`
 ///   (condition ii)).
-pub fn check_assumption_2_1(sys: &StateSpace) -> Result<PlantCheck, ControlError> {
+pub fn check_output_zeroing_plant(sys: &StateSpace) -> Result<PlantCheck, ControlError> {
     let (n, m, p) = (sys.n_states(), sys.n_inputs(), sys.n_outputs());
     if p != m {
         return Err(DesignError::DimensionMismatch {
-            what: "C (paper B needs as many outputs as inputs)",
+            what: "C (output zeroing needs as many outputs as inputs)",
             expected_rows: m,
             expected_cols: n,
             rows: p,
@@ -42,7 +42,7 @@ pub fn check_assumption_2_1(sys: &StateSpace) -> Result<PlantCheck, ControlError
         }
         .into());
     }
-    sys.require_strictly_proper("paper B's output zeroing (a strictly proper plant)")?;
+    sys.require_strictly_proper("output zeroing (a strictly proper plant)")?;
     let cb = sys.c() * sys.b();
     if let Err(DesignError::Singular { rcond, .. }) = inverse("CB", cb.as_ref(), MIN_RCOND_CB) {
         return Err(ControlError::SingularOutputInputMatrix { rcond });
@@ -77,7 +77,7 @@ mod tests {
             from_rows("C", &[&[1.0, 0.0]]).unwrap(),
         )
         .unwrap();
-        let check = check_assumption_2_1(&sys).unwrap();
+        let check = check_output_zeroing_plant(&sys).unwrap();
         assert_eq!(check.invariant_zeros.len(), 1);
         assert!((check.slowest_zero_real_part + 2.0).abs() < 1e-10);
     }
@@ -91,7 +91,7 @@ mod tests {
             from_rows("C", &[&[1.0, 0.0]]).unwrap(),
         )
         .unwrap();
-        match check_assumption_2_1(&nmp) {
+        match check_output_zeroing_plant(&nmp) {
             Err(ControlError::NonMinimumPhase { zero, .. }) => {
                 assert!((zero.re - 2.0).abs() < 1e-10)
             }
@@ -105,7 +105,7 @@ mod tests {
         )
         .unwrap();
         assert!(matches!(
-            check_assumption_2_1(&double),
+            check_output_zeroing_plant(&double),
             Err(ControlError::SingularOutputInputMatrix { .. })
         ));
     }

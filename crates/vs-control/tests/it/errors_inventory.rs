@@ -10,7 +10,7 @@ use vs_control::model_following::{
 };
 use vs_control::output_zeroing::{
     ActuatorChannel, OutputCoordinates, OutputZeroingDesign, OutputZeroingOptions,
-    ReducedOrderObserver, SensorChannel, check_assumption_2_1, design_output_zeroing,
+    ReducedOrderObserver, SensorChannel, check_output_zeroing_plant, design_output_zeroing,
 };
 use vs_design::dense::from_rows;
 use vs_design::placement::PlacementOptions;
@@ -274,14 +274,14 @@ fn plant_check_and_coordinates() {
         .outputs(&[LateralOutput::YawRate, LateralOutput::RollRate])
         .build()
         .unwrap();
-    assert!(dimension_of(check_assumption_2_1(&two_outputs)).starts_with("C "));
+    assert!(dimension_of(check_output_zeroing_plant(&two_outputs)).starts_with("C "));
     assert!(dimension_of(OutputCoordinates::new(&two_outputs)).starts_with("C "));
     // A feedthrough D ≠ 0 is refused for its value, naming the entry.
     let with_d = sys
         .with_output(sys.c().to_owned(), Mat::from_fn(1, 1, |_, _| 0.25))
         .unwrap();
     assert!(matches!(
-        check_assumption_2_1(&with_d),
+        check_output_zeroing_plant(&with_d),
         Err(ControlError::Design(DesignError::NonzeroFeedthrough {
             row: 0,
             col: 0,

@@ -7,7 +7,7 @@ use faer::Mat;
 use nalgebra::SVector;
 use vs_control::output_zeroing::{
     LawInputs, OutputCoordinates, OutputZeroingOptions, ReducedOrderObserver, SwitchingFunction,
-    check_assumption_2_1, design_output_zeroing,
+    check_output_zeroing_plant, design_output_zeroing,
 };
 use vs_control::{ControlError, Controller, LoopMeasurement};
 use vs_design::dense::{eigenvalues, inverse};
@@ -55,7 +55,7 @@ fn close(a: Complex64, b: Complex64, tol: f64) -> bool {
 fn assumption_2_1_on_the_747_matches_scipy() {
     // Values from tests/reference/paper_b_zeros.py (scipy QZ); 1e-8 covers the two QZ
     // implementations' rounding on a pencil of norm ≈ 3.
-    let check = check_assumption_2_1(&rudder_to(LateralOutput::YawRate)).unwrap();
+    let check = check_output_zeroing_plant(&rudder_to(LateralOutput::YawRate)).unwrap();
     let expected = [
         Complex64::new(-0.49807942502556013, 0.0),
         Complex64::new(-0.011892898013535769, -0.48778650683686625),
@@ -69,7 +69,7 @@ fn assumption_2_1_on_the_747_matches_scipy() {
         );
     }
     // Rudder to roll rate is non-minimum phase (zeros 0.0033 and 3.63).
-    match check_assumption_2_1(&rudder_to(LateralOutput::RollRate)) {
+    match check_output_zeroing_plant(&rudder_to(LateralOutput::RollRate)) {
         Err(ControlError::NonMinimumPhase { zero, zeros }) => {
             assert!((zero.re - 0.0033250159).abs() < 1e-8);
             assert_eq!(zeros.len(), 3);
@@ -78,7 +78,7 @@ fn assumption_2_1_on_the_747_matches_scipy() {
     }
     // Rudder to bank angle: CB = 0.
     assert!(matches!(
-        check_assumption_2_1(&rudder_to(LateralOutput::BankAngle)),
+        check_output_zeroing_plant(&rudder_to(LateralOutput::BankAngle)),
         Err(ControlError::SingularOutputInputMatrix { .. })
     ));
     // Two inputs, one output: not square.
@@ -87,7 +87,7 @@ fn assumption_2_1_on_the_747_matches_scipy() {
         .build()
         .unwrap();
     assert!(matches!(
-        check_assumption_2_1(&wide),
+        check_output_zeroing_plant(&wide),
         Err(ControlError::Design(_))
     ));
 }

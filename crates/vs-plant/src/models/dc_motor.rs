@@ -1,12 +1,12 @@
-//! The separately excited, loaded DC motor of paper A (eqs 1–4), with the gear backlash
-//! replaced by the paper's first-order lag, as a nonlinear [`ContinuousBlock`] that keeps the
+//! A separately excited, loaded DC motor driving its load through a gear whose backlash is
+//! replaced by a first-order lag `K/(Ts + 1)` (a describing-function approximation of the
+//! gear, eqs 1–4 below), as a nonlinear [`ContinuousBlock`] that keeps the
 //! bilinear terms, and its steady states (operating points).
 //!
 //! The equations, with eq (1) corrected to the back-EMF `K_e i_f ω'` (the paper prints
 //! `K_e i_a ω`; its own symbolic A matrix uses `K_e i_f`, and a separately excited machine's
 //! EMF is proportional to the field current and the motor-shaft speed) and a load torque
-//! `τ_L` added to eq (3) (the paper calls the motor "loaded", and its printed A_p needs one,
-//! see [`super::paper_a`]):
+//! `τ_L` added to eq (3) (a loaded motor):
 //!
 //! ```text
 //! (1)  L_a di_a/dt = v_a − R_a i_a − K_e i_f ω'
@@ -16,9 +16,9 @@
 //! ```
 //!
 //! State order `x = [ω, ω', i_a, i_f]` (load speed behind the gear, motor speed, armature
-//! current, field current), inputs `u = [v_a, v_f, τ_L]`, output the full state. Paper A's
-//! five-state form adds the integral `∫(ω_ref − ω) dt` in front; see
-//! [`super::linearisation`].
+//! current, field current), inputs `u = [v_a, v_f, τ_L]`, output the full state. Its linear
+//! model is in [`super::linearisation`]; a speed loop adds the integral `∫(ω_ref − ω) dt` with
+//! [`vs_design::augmentation`].
 
 use nalgebra::SVector;
 
@@ -26,7 +26,7 @@ use crate::PlantError;
 use crate::block::ContinuousBlock;
 use crate::error::{finite, positive};
 
-/// Physical parameters of paper A's motor and first-order gear, as given by a user (SI units).
+/// Physical parameters of the motor and its first-order gear, as given by a user (SI units).
 ///
 /// Plain data; [`DcMotorParams::new`] validates it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,10 +51,9 @@ pub struct DcMotorValues {
     pub backlash_time_constant: f64,
 }
 
-/// Validated parameters of paper A's motor: every value finite and strictly positive.
+/// Validated parameters of the motor: every value finite and strictly positive.
 ///
-/// Fields are private; build with [`DcMotorParams::new`] or the reconstruction of the paper's
-/// example [`DcMotorParams::paper_a`]. There is deliberately no `Default`.
+/// Fields are private; build with [`DcMotorParams::new`]. There is deliberately no `Default`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DcMotorParams {
     values: DcMotorValues,
@@ -77,18 +76,6 @@ impl DcMotorParams {
         positive("backlash_gain", values.backlash_gain)?;
         positive("backlash_time_constant", values.backlash_time_constant)?;
         Ok(Self { values })
-    }
-
-    /// The parameter set reconstructed from paper A's printed A_p and B_p; the derivation is in
-    /// [`super::paper_a`] and the numbers are computed by
-    /// [`super::paper_a::paper_a_reconstruction`].
-    pub fn paper_a() -> Self {
-        super::paper_a::paper_a_reconstruction().params
-    }
-
-    /// Built from values already known to be valid (finite, > 0) by construction.
-    pub(crate) fn from_trusted(values: DcMotorValues) -> Self {
-        Self { values }
     }
 
     /// All values.
@@ -136,8 +123,9 @@ impl DcMotorParams {
 /// A steady state of eqs (1)–(4): the state `[ω, ω', i_a, i_f]` and the constant inputs
 /// `[v_a, v_f, τ_L]` that hold it.
 ///
-/// Built only by [`DcMotor::steady_state`], [`DcMotor::at_motor_speed`] or the paper's
-/// reconstruction, so it is always a true equilibrium of the motor that produced it.
+/// Built only by [`DcMotor::steady_state`], [`DcMotor::at_motor_speed`] or
+/// [`DcMotor::operating_point`], so it is always an equilibrium of the motor that produced
+/// it (exactly, or within the residual the last one checks).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OperatingPoint {
     load_speed: f64,
@@ -204,11 +192,6 @@ impl DcMotor {
     /// The motor with the given parameters.
     pub fn new(params: DcMotorParams) -> Self {
         Self { params }
-    }
-
-    /// The motor of paper A's example ([`DcMotorParams::paper_a`]).
-    pub fn paper_a() -> Self {
-        Self::new(DcMotorParams::paper_a())
     }
 
     /// The parameters.
@@ -300,17 +283,83 @@ impl DcMotor {
         Ok(op)
     }
 
-    /// Builds an operating point from values the caller has computed as an equilibrium.
-    pub(crate) fn trusted_point(state: [f64; 4], inputs: [f64; 3]) -> OperatingPoint {
-        OperatingPoint {
-            load_speed: state[0],
-            motor_speed: state[1],
-            armature_current: state[2],
-            field_current: state[3],
-            armature_voltage: inputs[0],
-            field_voltage: inputs[1],
-            load_torque: inputs[2],
+    /// An operating point from a state `[ω, ω', i_a, i_f]` and inputs `[v_a, v_f, τ_L]` the
+    /// caller has computed (from measurements, or from a reconstruction of published
+    /// matrices), kept exactly as given once it is checked to be an equilibrium: each of
+    /// eqs (1)–(4) must balance to within `relative_tolerance` of the largest of its terms.
+    ///
+    /// # Errors
+    /// [`PlantError::InvalidParameter`] naming the first non-finite value, a negative or
+    /// non-finite `relative_tolerance`, or naming `equilibrium` with the worst relative
+    /// residual when the point does not balance.
+    pub fn operating_point(
+        &self,
+        state: [f64; 4],
+        inputs: [f64; 3],
+        relative_tolerance: f64,
+    ) -> Result<OperatingPoint, PlantError> {
+        crate::error::non_negative("relative_tolerance", relative_tolerance)?;
+        let names = [
+            "load_speed",
+            "motor_speed",
+            "armature_current",
+            "field_current",
+        ];
+        for (name, value) in names.into_iter().zip(state) {
+            finite(name, value)?;
         }
+        let names = ["armature_voltage", "field_voltage", "load_torque"];
+        for (name, value) in names.into_iter().zip(inputs) {
+            finite(name, value)?;
+        }
+        let [w, w_m, i_a, i_f] = state;
+        let [v_a, v_f, tau] = inputs;
+        let p = &self.params.values;
+        let flux = p.motor_constant * i_f;
+        // Each equation as (residual, scale of its largest term).
+        let balances = [
+            (
+                v_a - p.armature_resistance * i_a - flux * w_m,
+                [v_a, p.armature_resistance * i_a, flux * w_m],
+            ),
+            (
+                v_f - p.field_resistance * i_f,
+                [v_f, p.field_resistance * i_f, 0.0],
+            ),
+            (
+                flux * i_a - p.viscous_friction * w_m - tau,
+                [flux * i_a, p.viscous_friction * w_m, tau],
+            ),
+            (p.backlash_gain * w_m - w, [p.backlash_gain * w_m, w, 0.0]),
+        ];
+        let worst = balances
+            .iter()
+            .map(|(residual, terms)| {
+                let scale = terms.iter().fold(0.0_f64, |m, t| m.max(t.abs()));
+                if scale == 0.0 {
+                    residual.abs()
+                } else {
+                    residual.abs() / scale
+                }
+            })
+            // A NaN residual (an overflowing term) propagates and is refused.
+            .fold(0.0_f64, |m, r| if r.is_nan() || r > m { r } else { m });
+        if worst.is_nan() || worst > relative_tolerance {
+            return Err(PlantError::InvalidParameter {
+                name: "equilibrium",
+                value: worst,
+                requirement: "each of eqs (1)-(4) balanced within the relative tolerance",
+            });
+        }
+        Ok(OperatingPoint {
+            load_speed: w,
+            motor_speed: w_m,
+            armature_current: i_a,
+            field_current: i_f,
+            armature_voltage: v_a,
+            field_voltage: v_f,
+            load_torque: tau,
+        })
     }
 }
 
@@ -337,8 +386,19 @@ impl ContinuousBlock<4, 3, 4> for DcMotor {
 mod tests {
     use super::*;
 
+    /// A plausible motor of a few kilowatts (not any paper's).
     fn values() -> DcMotorValues {
-        DcMotorParams::paper_a().values()
+        DcMotorValues {
+            armature_resistance: 1.2,
+            armature_inductance: 0.009,
+            field_resistance: 60.0,
+            field_inductance: 60.0,
+            motor_constant: 0.33,
+            inertia: 0.17,
+            viscous_friction: 0.06,
+            backlash_gain: 0.96,
+            backlash_time_constant: 0.085,
+        }
     }
 
     #[test]
@@ -367,16 +427,12 @@ mod tests {
                 }
             }
         }
-        // The reconstruction passes the same validation.
-        assert_eq!(
-            DcMotorParams::new(values()).unwrap(),
-            DcMotorParams::paper_a()
-        );
+        assert_eq!(DcMotorParams::new(values()).unwrap().values(), values());
     }
 
     #[test]
     fn steady_states_are_equilibria_of_the_nonlinear_dynamics() {
-        let motor = DcMotor::paper_a();
+        let motor = DcMotor::new(DcMotorParams::new(values()).unwrap());
         // Residual |f(x0, u0)| relative to the size of the terms of each equation: the
         // equilibria are computed in closed form, so only rounding (~1e-13) remains.
         for (v_a, v_f, tau) in [
@@ -402,7 +458,7 @@ mod tests {
 
     #[test]
     fn operating_point_inputs_are_checked() {
-        let motor = DcMotor::paper_a();
+        let motor = DcMotor::new(DcMotorParams::new(values()).unwrap());
         assert!(matches!(
             motor.steady_state(f64::NAN, 1.0, 0.0),
             Err(PlantError::InvalidParameter {
@@ -449,6 +505,47 @@ mod tests {
         assert!(matches!(
             motor.steady_state(f64::MAX, f64::MAX, 0.0),
             Err(PlantError::InvalidParameter { .. })
+        ));
+    }
+
+    /// A computed equilibrium is kept bit for bit; a point off balance, a non-finite value or
+    /// a bad tolerance is refused by name.
+    #[test]
+    fn given_operating_points_are_checked_to_balance() {
+        let motor = DcMotor::new(DcMotorParams::new(values()).unwrap());
+        let op = motor.at_motor_speed(150.0, 120.0, 3.0).unwrap();
+        let state = [
+            op.load_speed(),
+            op.motor_speed(),
+            op.armature_current(),
+            op.field_current(),
+        ];
+        let inputs = [op.armature_voltage(), op.field_voltage(), op.load_torque()];
+        let given = motor.operating_point(state, inputs, 1e-12).unwrap();
+        assert_eq!(given, op);
+        let dx = motor.derivative(0.0, &given.state(), &given.inputs());
+        assert!(dx.norm() < 1e-10 * given.state().norm());
+        let mut off = state;
+        off[1] *= 1.01;
+        assert!(matches!(
+            motor.operating_point(off, inputs, 1e-6),
+            Err(PlantError::InvalidParameter { name: "equilibrium", value, .. }) if value > 1e-3
+        ));
+        let mut nan = inputs;
+        nan[2] = f64::NAN;
+        assert!(matches!(
+            motor.operating_point(state, nan, 1e-6),
+            Err(PlantError::InvalidParameter {
+                name: "load_torque",
+                ..
+            })
+        ));
+        assert!(matches!(
+            motor.operating_point(state, inputs, -1.0),
+            Err(PlantError::InvalidParameter {
+                name: "relative_tolerance",
+                ..
+            })
         ));
     }
 }

@@ -1,12 +1,12 @@
-//! A truth model for paper A's drive: the separately excited motor (eqs 1–2 and the torque
-//! of eq 3, bilinear terms kept) coupled to the load through a gear with a real backlash gap
-//! and a compliant shaft (the standard two-inertia backlash model), instead of the paper's
-//! first-order lag (eq 4).
+//! A truth model of a geared DC drive: the separately excited motor of [`super::dc_motor`]
+//! (eqs 1–2 and the torque of eq 3, bilinear terms kept) coupled to the load through a gear
+//! with a real backlash gap and a compliant shaft (the standard two-inertia backlash model),
+//! instead of the first-order lag of eq 4.
 //!
 //! State `x = [ω_l, ω_m, i_a, i_f, φ]`: load speed, motor speed, armature current, field
 //! current and the shaft twist on the load side `φ = θ_m/n − θ_l` (n the gear ratio); inputs
-//! `u = [v_a, v_f, τ_L]`; output the full state. The first four states correspond to paper
-//! A's `[ω, ω', i_a, i_f]`.
+//! `u = [v_a, v_f, τ_L]`; output the full state. The first four states correspond to the
+//! first-order model's `[ω, ω', i_a, i_f]`.
 //!
 //! ```text
 //! L_a di_a/dt = v_a − R_a i_a − K_e i_f ω_m
@@ -68,8 +68,7 @@ pub struct GearValues {
     pub damping_engagement_depth: f64,
 }
 
-/// Validated truth-model parameters; private fields, built by [`GearParams::new`] or
-/// [`GearParams::paper_a`].
+/// Validated truth-model parameters; private fields, built by [`GearParams::new`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GearParams {
     values: GearValues,
@@ -110,55 +109,6 @@ impl GearParams {
         non_negative("backlash_half_width", v.backlash_half_width)?;
         positive("damping_engagement_depth", v.damping_engagement_depth)?;
         Ok(Self { values })
-    }
-
-    /// A truth model consistent with the reconstructed motor of paper A
-    /// ([`DcMotorParams::paper_a`](super::dc_motor::DcMotorParams::paper_a)), with these documented choices:
-    ///
-    /// - electrical parameters and K_e as in the reconstruction;
-    /// - gear ratio n = 1: paper A's speeds ω and ω' are both measured in the same per-unit
-    ///   (1 p.u. = 180 rad/s), and its K ≈ 0.961 is the describing-function gain of the
-    ///   backlash, not a ratio (a real gear in steady contact has ω_l = ω_m/n exactly);
-    /// - inertia split J_m = 0.6 J, J_l = 0.4 J n², so `J_m + J_l/n² = J`;
-    /// - viscous friction split equally, f_m = f/2, f_l = n² f/2, so the total is f;
-    /// - Coulomb friction on the load F_c = 5 % of the operating-point load torque
-    ///   (≈ 0.21 N·m), smoothed with ω_c = 0.1 rad/s;
-    /// - a stiff shaft: the locked two-inertia mode at ω_n = 200 rad/s (17 times the paper's
-    ///   backlash pole 1/T = 11.76 rad/s) with damping ratio ζ = 0.1, i.e.
-    ///   `k_s = ω_n² / (1/(n² J_m) + 1/J_l)` ≈ 1.67 kN·m/rad, `c_s = 2 ζ ω_n / (1/(n² J_m) + 1/J_l)`;
-    /// - backlash half-width α = 2 mrad (a gap of 4 mrad ≈ 0.23°), damping engaged over
-    ///   δ = α/10.
-    pub fn paper_a() -> Self {
-        let r = super::paper_a::paper_a_reconstruction();
-        let m = r.params.values();
-        let n = 1.0;
-        let j_m = 0.6 * m.inertia;
-        let j_l = 0.4 * m.inertia * n * n;
-        let compliance = 1.0 / (n * n * j_m) + 1.0 / j_l;
-        let (omega_n, zeta) = (200.0, 0.1);
-        let alpha = 2e-3;
-        // All values are products and quotients of the validated reconstruction and positive
-        // constants; the unit tests run them through `GearParams::new`.
-        Self {
-            values: GearValues {
-                armature_resistance: m.armature_resistance,
-                armature_inductance: m.armature_inductance,
-                field_resistance: m.field_resistance,
-                field_inductance: m.field_inductance,
-                motor_constant: m.motor_constant,
-                motor_inertia: j_m,
-                motor_viscous_friction: 0.5 * m.viscous_friction,
-                load_inertia: j_l,
-                load_viscous_friction: 0.5 * m.viscous_friction * n * n,
-                load_coulomb_friction: 0.05 * r.operating_point.load_torque(),
-                coulomb_smoothing_speed: 0.1,
-                gear_ratio: n,
-                shaft_stiffness: omega_n * omega_n / compliance,
-                shaft_damping: 2.0 * zeta * omega_n / compliance,
-                backlash_half_width: alpha,
-                damping_engagement_depth: alpha / 10.0,
-            },
-        }
     }
 
     /// All values.
@@ -252,11 +202,6 @@ impl GearTruthModel {
         Self { params }
     }
 
-    /// The model with [`GearParams::paper_a`].
-    pub fn paper_a() -> Self {
-        Self::new(GearParams::paper_a())
-    }
-
     /// The parameters.
     pub fn params(&self) -> &GearParams {
         &self.params
@@ -288,7 +233,32 @@ impl ContinuousBlock<5, 3, 5> for GearTruthModel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::models::DcMotorParams;
+
+    /// A drive of a few kilowatts with a stiff shaft and a 4 mrad gap (not any paper's).
+    fn values() -> GearValues {
+        GearValues {
+            armature_resistance: 1.2,
+            armature_inductance: 0.009,
+            field_resistance: 60.0,
+            field_inductance: 60.0,
+            motor_constant: 0.333,
+            motor_inertia: 0.104,
+            motor_viscous_friction: 0.031,
+            load_inertia: 0.0696,
+            load_viscous_friction: 0.031,
+            load_coulomb_friction: 0.21,
+            coulomb_smoothing_speed: 0.1,
+            gear_ratio: 1.0,
+            shaft_stiffness: 1670.0,
+            shaft_damping: 1.67,
+            backlash_half_width: 2e-3,
+            damping_engagement_depth: 2e-4,
+        }
+    }
+
+    fn params() -> GearParams {
+        GearParams::new(values()).unwrap()
+    }
 
     #[test]
     fn every_parameter_is_validated_by_name() {
@@ -319,8 +289,8 @@ mod tests {
             ("shaft_damping", |v, x| v.shaft_damping = x),
             ("backlash_half_width", |v, x| v.backlash_half_width = x),
         ];
-        let base = GearParams::paper_a().values();
-        assert_eq!(GearParams::new(base).unwrap(), GearParams::paper_a());
+        let base = values();
+        assert_eq!(GearParams::new(base).unwrap().values(), base);
         let check = |expected: &str, set: Setter, bad: f64| {
             let mut v = base;
             set(&mut v, bad);
@@ -346,24 +316,8 @@ mod tests {
     }
 
     #[test]
-    fn paper_a_choices_keep_the_totals_of_the_reconstruction() {
-        let m = DcMotorParams::paper_a();
-        let g = GearParams::paper_a().values();
-        let n2 = g.gear_ratio * g.gear_ratio;
-        assert!((g.motor_inertia + g.load_inertia / n2 - m.inertia()).abs() < 1e-15);
-        assert!(
-            (g.motor_viscous_friction + g.load_viscous_friction / n2 - m.viscous_friction()).abs()
-                < 1e-15
-        );
-        // The locked mode: eigenvalues of the undamped two-inertia shaft, recomputed from
-        // k_s and the inertias, sit at ±200j rad/s.
-        let omega2 = g.shaft_stiffness * (1.0 / (n2 * g.motor_inertia) + 1.0 / g.load_inertia);
-        assert!((omega2.sqrt() - 200.0).abs() < 1e-9);
-    }
-
-    #[test]
     fn equilibrium_arguments_are_checked() {
-        let p = GearParams::paper_a();
+        let p = params();
         let bad = |r: Result<GearEquilibrium, PlantError>, expected: &str| match r {
             Err(PlantError::InvalidParameter { name, .. }) => assert_eq!(name, expected),
             other => panic!("{expected}: {other:?}"),
@@ -403,7 +357,7 @@ mod tests {
 
     #[test]
     fn shaft_torque_vanishes_in_the_gap_and_is_continuous_at_contact() {
-        let p = GearParams::paper_a();
+        let p = params();
         let alpha = p.values().backlash_half_width;
         for twist in [-alpha, -0.5 * alpha, 0.0, 0.3 * alpha, alpha] {
             for rate in [-50.0, 0.0, 50.0] {

@@ -1,26 +1,30 @@
-//! The reference plants of the project, in one place for tests, benches and the
-//! reproduction:
+//! Reference plants with known answers, in one place for tests, benches and examples:
 //!
-//! - [`dc_motor`]: paper A's separately excited DC motor with the first-order backlash
-//!   approximation (eqs 1–4), nonlinear, with its operating points;
-//! - [`linearisation`]: its analytic Jacobian, paper A's five-state linearised form, and the
-//!   comparison with the printed A_p;
-//! - [`paper_a`]: the matrices printed in paper A's example (section 5), the reduced
-//!   reference model, and the reconstruction of physical parameters from the print;
+//! - [`dc_motor`]: a separately excited DC motor with a first-order backlash approximation,
+//!   nonlinear, with its operating points;
+//! - [`linearisation`]: its analytic Jacobian and linear model at an operating point;
 //! - [`gear`]: a truth model of the motor and a two-inertia gear with a real backlash gap;
-//! - [`b747`]: the Boeing 747 lateral dynamics of paper B's simulation.
+//! - [`b747`]: the Boeing 747 lateral dynamics (Franklin, Powell and Emami-Naeini).
 //!
 //! ```
-//! use vs_plant::models::{DcMotor, MotorControl};
-//! use vs_plant::models::linearisation::compare_with_printed_ap;
-//! use vs_plant::models::paper_a::paper_a_reconstruction;
+//! use vs_plant::models::{DcMotor, DcMotorParams, DcMotorValues, MotorControl};
 //!
-//! // Paper A's motor, reconstructed from the printed matrices, linearised at its loaded
-//! // operating point: the Jacobian differs from the printed A_p in four entries only.
-//! let r = paper_a_reconstruction();
-//! let form = DcMotor::new(r.params).linearise(&r.operating_point, MotorControl::Armature);
-//! let differing = compare_with_printed_ap(&form.a, 1e-12)?;
-//! assert_eq!(differing.len(), 4);
+//! let motor = DcMotor::new(DcMotorParams::new(DcMotorValues {
+//!     armature_resistance: 0.8,
+//!     armature_inductance: 0.004,
+//!     field_resistance: 40.0,
+//!     field_inductance: 20.0,
+//!     motor_constant: 0.5,
+//!     inertia: 0.05,
+//!     viscous_friction: 0.01,
+//!     backlash_gain: 0.95,
+//!     backlash_time_constant: 0.05,
+//! })?);
+//! // Linearised at 100 rad/s with 120 V on the field and 1 N·m of load: the armature
+//! // voltage drives the armature current at 1/L_a.
+//! let op = motor.at_motor_speed(100.0, 120.0, 1.0)?;
+//! let lin = motor.linearise(&op, MotorControl::Armature);
+//! assert!((lin.b[2] - 250.0).abs() < 1e-12);
 //! # Ok::<(), vs_plant::PlantError>(())
 //! ```
 
@@ -28,9 +32,8 @@ pub mod b747;
 pub mod dc_motor;
 pub mod gear;
 pub mod linearisation;
-pub mod paper_a;
 
 pub use b747::{B747Inputs, B747Lateral, LateralOutput, OutputSelection};
 pub use dc_motor::{DcMotor, DcMotorParams, DcMotorValues, OperatingPoint};
 pub use gear::{GearEquilibrium, GearParams, GearTruthModel, GearValues};
-pub use linearisation::{EntryComparison, MotorControl, MotorJacobian, PaperAForm};
+pub use linearisation::{LinearisedMotor, MotorControl, MotorJacobian};

@@ -5,7 +5,7 @@
 use core::f64::consts::PI;
 
 use num_complex::Complex64;
-use vs_plant::PlantError;
+
 use vs_plant::describing_function::{
     FirstOrderFit, FourierConfig, backlash_describing_function, backlash_first_order_fit,
     backlash_operating_point, describing_function,
@@ -228,29 +228,6 @@ fn first_order_fit_is_monotone_in_the_ratio() {
         );
         previous = fit;
     }
-}
-
-/// Paper A reads K = 0.961, T = 0.085 off A_p row 2; with slope 1 they imply this D/M and ω.
-#[test]
-fn paper_a_first_order_values() {
-    let fit = FirstOrderFit {
-        gain: 0.961,
-        time_constant: 0.085,
-    };
-    let point = backlash_operating_point(fit, 1.0).unwrap();
-    let back = backlash_first_order_fit(point.ratio, 1.0, 1.0, point.omega).unwrap();
-    assert!((back.gain - fit.gain).abs() < 1e-12);
-    assert!((back.time_constant - fit.time_constant).abs() < 1e-12);
-    println!(
-        "K = 0.961, T = 0.085 (slope 1) imply D/M = {:.6}, ω = {:.6} rad/s (ωT = {:.6})",
-        point.ratio,
-        point.omega,
-        point.omega * fit.time_constant
-    );
-    assert!(matches!(
-        backlash_first_order_fit(1.0, 1.0, 1.0, 1.0),
-        Err(PlantError::AmplitudeOutOfRange { .. })
-    ));
 }
 
 /// Property: over random half-widths, slopes and amplitudes the closed form stays within the

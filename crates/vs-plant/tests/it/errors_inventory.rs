@@ -7,7 +7,7 @@ use vs_design::{Complex64, DesignError};
 use vs_plant::PlantError;
 use vs_plant::block::{ElementState, ScalarElement};
 use vs_plant::describing_function::{backlash_first_order_fit, first_order_fit};
-use vs_plant::models::PaperAForm;
+use vs_plant::models::LinearisedMotor;
 use vs_plant::nonlinear::{
     Backlash, DeadZone, Deviation, Hysteresis, HysteresisCoefficients, HysteresisParams,
     HysteresisState, Parameter, ParameterBox, PlayState, Relay, Saturation,
@@ -61,14 +61,13 @@ fn first_order_fits() {
 }
 
 #[test]
-fn paper_a_form_with_a_non_finite_entry() {
-    let mut a = SMatrix::<f64, 5, 5>::identity();
+fn linearised_motor_with_a_non_finite_entry() {
+    let mut a = SMatrix::<f64, 4, 4>::identity();
     a[(2, 3)] = f64::INFINITY;
-    let form = PaperAForm {
+    let form = LinearisedMotor {
         a,
-        b: nalgebra::SVector::<f64, 5>::zeros(),
-        d: nalgebra::SVector::<f64, 5>::zeros(),
-        load_torque: nalgebra::SVector::<f64, 5>::zeros(),
+        b: nalgebra::SVector::<f64, 4>::zeros(),
+        load_torque: nalgebra::SVector::<f64, 4>::zeros(),
     };
     assert!(matches!(
         form.to_state_space(),

@@ -11,11 +11,7 @@
 )]
 
 mod b747;
-mod dc_motor;
 mod describing_function;
 mod errors_inventory;
-mod gear;
 mod hysteresis;
-mod integrate;
 mod numerical_limits;
-mod paper_a;

@@ -11,14 +11,10 @@
 
 mod allocation;
 mod common;
-mod determinism;
 mod errors_inventory;
 mod integration;
 mod loops;
 mod monte_carlo;
 mod numerical_limits;
-mod paper_a;
-mod paper_a_truth;
-mod paper_b;
 mod run_errors;
 mod stepping;

@@ -1,0 +1,700 @@
+//! Paper B: sliding-mode output zeroing of the Boeing 747 lateral model with uncertain
+//! hysteresis in actuators and sensors (Parlangeli & Corradini, IEEE TAC 2005).
+
+use crate::paper_b::scenario::{
+    ACTUATOR_NOMINAL, COMMAND_RANGE, DESIGN_INTERSECTION_UNCERTAINTY, DESIGN_SLOPE_UNCERTAINTY,
+    INITIAL_STATE, MIMO_COMMAND_RANGE, MIMO_DESIGN_SLOPE_UNCERTAINTY, PaperBConfig, SENSOR_NOMINAL,
+    TRUE_INTERSECTION_VARIATION, TRUE_SLOPE_VARIATION, Variation, YAW_DAMPER_GAIN,
+    YAW_DAMPER_WASHOUT, mimo_design, mimo_loop, mimo_plant, sensor_only_loop, siso_design,
+    siso_loop, siso_plant, true_coefficients, yaw_damper_loop,
+};
+use vs_control::output_zeroing::check_output_zeroing_plant;
+use vs_design::dense::eigenvalues;
+use vs_plant::models::b747::{B747Inputs, B747Lateral, LateralOutput};
+use vs_plant::nonlinear::hysteresis::HysteresisCoefficients;
+use vs_sim::closed_loop::RunConfig;
+use vs_sim::trace::Trace;
+
+use super::Context;
+use crate::reproduce::e;
+use crate::reproduce::plot::{Figure, Panel, Series, thin};
+use crate::reproduce::report::{complex_list, matrix, num};
+use crate::reproduce::summary::Check;
+
+const HORIZON: f64 = 8.0;
+const LAYER: f64 = 0.02;
+
+/// Runs every paper-B section.
+pub fn run(ctx: &mut Context) -> Result<(), String> {
+    ctx.report.heading(
+        2,
+        "Paper B — output zeroing of the 747 with actuator and sensor hysteresis",
+    );
+    ctx.report.para(
+        "Source: N. Parlangeli, M. L. Corradini, \"Output zeroing of MIMO plants in the presence \
+         of actuator and sensor uncertain hysteresis nonlinearities\", IEEE TAC 50(9), 2005 \
+         (machine-extracted text, partly garbled). The hysteresis model is our reconstruction \
+         (`shared/spec/hysteresis.md`); the laws are derived in \
+         [`derivations/paper-b-control-laws.md`](derivations/paper-b-control-laws.md), which \
+         lists where the print is unreadable or disagrees with the derivation.",
+    );
+    ctx.progress("paper B: model, Assumption 2.1, observer, hysteresis parameters");
+    tables(ctx)?;
+    ctx.progress("paper B: demonstrations (sensor-only, actuator and sensor, MIMO, contrast)");
+    runs(ctx)?;
+    Ok(())
+}
+
+fn coefficient_row(label: &str, k: &HysteresisCoefficients) -> Vec<String> {
+    let mut row = vec![label.to_string()];
+    for v in [
+        k.m_t, k.m_l, k.m_r, k.m_b, k.m_s, k.m_i, k.c_t, k.c_l, k.c_r, k.c_b,
+    ] {
+        row.push(num(v, 3));
+    }
+    row
+}
+
+fn tables(ctx: &mut Context) -> Result<(), String> {
+    ctx.report.heading(
+        3,
+        "B.1 The plant, Assumption 2.1, the observer and the hysteresis",
+    );
+    let full = B747Lateral::new().build().map_err(e)?;
+    let poles = eigenvalues(full.a()).map_err(e)?;
+    ctx.report.para(
+        "Boeing 747 lateral dynamics at cruise (Franklin, Powell & Emami-Naeini, §10.3), state \
+         [β, r, p, φ], inputs rudder and aileron:",
+    );
+    ctx.report.code(&format!(
+        "A =\n{}\nB =\n{}\neigenvalues: {}",
+        matrix(full.a(), 4),
+        matrix(full.b(), 4),
+        complex_list(&poles, 5)
+    ));
+    for (k, z) in poles.iter().enumerate() {
+        ctx.summary.number(
+            format!("paper_b.model.poles[{k}].re"),
+            z.re,
+            Check::EXACTISH,
+        );
+        ctx.summary.number(
+            format!("paper_b.model.poles[{k}].im"),
+            z.im,
+            Check::EXACTISH,
+        );
+    }
+    // Assumption 2.1.
+    let mut rows = Vec::new();
+    let siso = siso_plant().map_err(e)?;
+    let mimo = mimo_plant().map_err(e)?;
+    for (label, key, sys) in [
+        ("rudder → yaw rate r (SISO)", "siso", &siso),
+        ("[rudder, aileron] → [r, p + φ] (MIMO)", "mimo", &mimo),
+    ] {
+        let cb = sys.c() * sys.b();
+        let det = if cb.nrows() == 1 {
+            cb[(0, 0)]
+        } else {
+            cb[(0, 0)] * cb[(1, 1)] - cb[(0, 1)] * cb[(1, 0)]
+        };
+        let check = check_output_zeroing_plant(sys).map_err(e)?;
+        ctx.summary.number(
+            format!("paper_b.assumption.{key}.det_cb"),
+            det,
+            Check::EXACTISH,
+        );
+        for (k, z) in check.invariant_zeros.iter().enumerate() {
+            ctx.summary.number(
+                format!("paper_b.assumption.{key}.zeros[{k}].re"),
+                z.re,
+                Check::EXACTISH,
+            );
+            ctx.summary.number(
+                format!("paper_b.assumption.{key}.zeros[{k}].im"),
+                z.im,
+                Check::EXACTISH,
+            );
+        }
+        rows.push(vec![
+            label.to_string(),
+            num(det, 5),
+            complex_list(&check.invariant_zeros, 5),
+            "holds".into(),
+        ]);
+    }
+    // Bank angle alone with the aileron gives CB = 0: the check refuses it and names why.
+    let bank = B747Lateral::new()
+        .outputs(&[LateralOutput::YawRate, LateralOutput::BankAngle])
+        .inputs(B747Inputs::RudderAndAileron)
+        .build()
+        .map_err(e)?;
+    let refusal = match check_output_zeroing_plant(&bank) {
+        Ok(_) => "accepted (unexpected)".to_string(),
+        Err(err) => format!("refused: {err}"),
+    };
+    ctx.summary.number(
+        "paper_b.assumption.bank_angle_refused",
+        if refusal.starts_with("refused") {
+            1.0
+        } else {
+            0.0
+        },
+        Check::EXACTISH,
+    );
+    let cb = bank.c() * bank.b();
+    rows.push(vec![
+        "[rudder, aileron] → [r, φ]".into(),
+        num(cb[(0, 0)] * cb[(1, 1)] - cb[(0, 1)] * cb[(1, 0)], 3),
+        "—".into(),
+        refusal,
+    ]);
+    ctx.report.table(
+        &["plant", "det CB", "invariant zeros", "Assumption 2.1"],
+        &rows,
+    );
+    ctx.report.para(
+        "Assumption 2.1 asks for det CB ≠ 0 and invariant zeros in the open left half-plane. \
+         Rudder → yaw rate satisfies it, but its zero dynamics are only lightly damped (the \
+         complex pair above): the unmeasured states converge slowly once y_m is zeroed. Bank \
+         angle cannot be an output of its own, because it is the integral of roll rate and the \
+         inputs do not reach it directly (CB has a zero row); the MIMO demonstration uses \
+         p + φ instead.",
+    );
+
+    // Observer.
+    let config = PaperBConfig::demonstration(Variation::Nominal);
+    for (label, key, design) in [
+        ("SISO", "siso", siso_design(&config, true).map_err(e)?),
+        (
+            "MIMO",
+            "mimo",
+            mimo_design(&PaperBConfig::demonstration(Variation::IntersectionsOnly)).map_err(e)?,
+        ),
+    ] {
+        let obs = design.observer();
+        let achieved = eigenvalues(obs.a_l()).map_err(e)?;
+        for (k, z) in achieved.iter().enumerate() {
+            ctx.summary.number(
+                format!("paper_b.observer.{key}.poles[{k}].re"),
+                z.re,
+                Check::Close {
+                    rel: 1e-8,
+                    abs: 1e-10,
+                },
+            );
+        }
+        let infl = design.influence();
+        ctx.summary.number(
+            format!("paper_b.observer.{key}.sensor_peak_gain"),
+            infl.sensor_peak_gain(),
+            Check::Close {
+                rel: 1e-6,
+                abs: 1e-9,
+            },
+        );
+        ctx.summary.number(
+            format!("paper_b.observer.{key}.actuator_peak_gain"),
+            infl.actuator_peak_gain(),
+            Check::Close {
+                rel: 1e-6,
+                abs: 1e-9,
+            },
+        );
+        ctx.report
+            .para(&format!("{label} reduced-order observer: gain L =",));
+        ctx.report.code(&format!(
+            "{}\neigenvalues of A11 + L A21 (recomputed): {}\npeak gain of the estimation error from the sensor uncertainty: {}\npeak gain from the actuator uncertainty: {}\nsensor error bound δ̄_y = [{}], actuator error bound δ̄_u = [{}]",
+            matrix(obs.gain(), 5),
+            complex_list(&achieved, 4),
+            num(infl.sensor_peak_gain(), 4),
+            num(infl.actuator_peak_gain(), 4),
+            design.sensor_error_bound().iter().map(|v| num(*v, 3)).collect::<Vec<_>>().join(", "),
+            design.actuator_error_bound().iter().map(|v| num(*v, 3)).collect::<Vec<_>>().join(", "),
+        ));
+    }
+
+    // Hysteresis parameters.
+    ctx.report.para(&format!(
+        "Hysteresis parameters (the printed values are unreadable; these are a documented set of \
+         the same kind). \"True\" elements: intersections moved by +{} %, slopes by ±{} %; the \
+         design box allows {} % on the intersections and {} % on the slopes ({} % on the slopes \
+         in the MIMO design, see below).",
+        100.0 * TRUE_INTERSECTION_VARIATION,
+        100.0 * TRUE_SLOPE_VARIATION,
+        100.0 * DESIGN_INTERSECTION_UNCERTAINTY,
+        100.0 * DESIGN_SLOPE_UNCERTAINTY,
+        100.0 * MIMO_DESIGN_SLOPE_UNCERTAINTY
+    ));
+    ctx.report.table(
+        &[
+            "element", "m_t", "m_l", "m_r", "m_b", "m_s", "m_i", "c_t", "c_l", "c_r", "c_b",
+        ],
+        &[
+            coefficient_row("actuator, nominal", &ACTUATOR_NOMINAL),
+            coefficient_row(
+                "actuator, true (varied)",
+                &true_coefficients(ACTUATOR_NOMINAL, Variation::Perturbed),
+            ),
+            coefficient_row("sensor, nominal", &SENSOR_NOMINAL),
+            coefficient_row(
+                "sensor, true (varied)",
+                &true_coefficients(SENSOR_NOMINAL, Variation::Perturbed),
+            ),
+        ],
+    );
+    Ok(())
+}
+
+/// One demonstration's figures.
+struct Outcome {
+    enter: Option<f64>,
+    band: f64,
+    held: f64,
+    estimation: f64,
+    v_max: f64,
+}
+
+fn col<'a>(trace: &'a Trace, name: &str) -> Result<&'a [f64], String> {
+    trace.column(name).map_err(e)
+}
+
+/// Largest sensor slope over the design box: the factor from a change of y to y_m.
+fn sensor_slope_max() -> f64 {
+    let k = SENSOR_NOMINAL;
+    [k.m_t, k.m_l, k.m_r, k.m_b, k.m_s, k.m_i]
+        .into_iter()
+        .fold(0.0, f64::max)
+        * (1.0 + DESIGN_SLOPE_UNCERTAINTY)
+}
+
+/// Band entry of channel `j`: the band is φ plus what one held sample lets y_m move
+/// (T_c · s_max · max|ẏ|); the entry time is the first time after which |y_m| stays inside.
+fn band_entry(
+    trace: &Trace,
+    ym: &[f64],
+    y: &[f64],
+    period: f64,
+) -> Result<(Option<f64>, f64, f64), String> {
+    let t = col(trace, "t")?;
+    let h = t[1] - t[0];
+    let ydot = y
+        .windows(2)
+        .map(|w| ((w[1] - w[0]) / h).abs())
+        .fold(0.0, f64::max);
+    let band = LAYER + period * sensor_slope_max() * ydot;
+    let last_out = ym.iter().rposition(|v| v.abs() > band);
+    let enter = match last_out {
+        None => Some(0),
+        Some(k) if k + 1 < ym.len() => Some(k + 1),
+        Some(_) => None,
+    };
+    let held = enter.map_or(f64::NAN, |k| {
+        ym[k..].iter().fold(0.0, |m, v| m.max(v.abs()))
+    });
+    Ok((enter.map(|k| t[k]), band, held))
+}
+
+fn estimation_error(trace: &Trace, states: &[usize]) -> Result<f64, String> {
+    let mut largest = 0.0_f64;
+    for (i, &s) in states.iter().enumerate() {
+        let x = col(trace, &format!("xp{}", s + 1))?;
+        let xh = col(trace, &format!("x1_hat{}", i + 1))?;
+        largest = x
+            .iter()
+            .zip(xh)
+            .fold(largest, |m, (a, b)| m.max((a - b).abs()));
+    }
+    Ok(largest)
+}
+
+fn abs_max(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+fn line(trace: &Trace, y: &str, label: &str, colour: usize) -> Result<Series, String> {
+    let t = col(trace, "t")?;
+    let v = col(trace, y)?;
+    Ok(Series::line(
+        label,
+        thin(t.iter().copied().zip(v.iter().copied()).collect(), 1600),
+        colour,
+    ))
+}
+
+fn xy(trace: &Trace, x: &str, y: &str, label: &str, colour: usize) -> Result<Series, String> {
+    let a = col(trace, x)?;
+    let b = col(trace, y)?;
+    let pts: Vec<(f64, f64)> = a
+        .iter()
+        .copied()
+        .zip(b.iter().copied())
+        .step_by(2)
+        .collect();
+    Ok(Series::line(label, pts, colour))
+}
+
+fn record(ctx: &mut Context, key: &str, o: &Outcome) {
+    let s = &mut ctx.summary;
+    s.number(
+        format!("paper_b.{key}.enter_time"),
+        o.enter.unwrap_or(f64::NAN),
+        Check::Close {
+            rel: 0.1,
+            abs: 0.02,
+        },
+    );
+    s.number(
+        format!("paper_b.{key}.band"),
+        o.band,
+        Check::Close {
+            rel: 0.1,
+            abs: 1e-3,
+        },
+    );
+    s.number(
+        format!("paper_b.{key}.held_max_abs_ym"),
+        o.held,
+        Check::AtMost(o.band * 1.05),
+    );
+    s.number(
+        format!("paper_b.{key}.max_estimation_error"),
+        o.estimation,
+        Check::Close {
+            rel: 0.1,
+            abs: 1e-3,
+        },
+    );
+    s.number(format!("paper_b.{key}.max_abs_v"), o.v_max, Check::Record);
+}
+
+fn row(label: &str, o: &Outcome) -> Vec<String> {
+    vec![
+        label.to_string(),
+        o.enter.map_or("never".into(), |t| num(t, 3)),
+        num(o.band, 3),
+        if o.held.is_nan() {
+            "—".into()
+        } else {
+            num(o.held, 3)
+        },
+        if o.estimation.is_nan() {
+            "—".into()
+        } else {
+            num(o.estimation, 3)
+        },
+        num(o.v_max, 3),
+    ]
+}
+
+fn runs(ctx: &mut Context) -> Result<(), String> {
+    ctx.report
+        .heading(3, "B.2 Demonstrations on the 747 (section VI)");
+    let horizon = if ctx.quick { 4.0 } else { HORIZON };
+    let run = RunConfig {
+        horizon,
+        decimation: 1,
+    };
+    ctx.report.para(&format!(
+        "Set-up: plant discretised exactly (ZOH) at h = 1 ms, the controller sampled at T_c = \
+         1 ms with its reduced-order observer discretised exactly at T_c, actuator and sensor \
+         hysteresis elements stepped at h; boundary layer φ = {LAYER} rad/s, reaching margin \
+         η = 0.2, initial state [β, r, p, φ] = {:?}, {horizon} s. The band reported is φ plus \
+         the distance y_m can move during one held sample; the entry time is the first time \
+         after which |y_m| stays inside it.",
+        INITIAL_STATE
+    ));
+    let mut rows = Vec::new();
+    let mut fig3 = None;
+    for (key, label, actuator, variation) in [
+        (
+            "sensor_only.nominal",
+            "sensor hysteresis only (Thm 4.1), nominal",
+            false,
+            Variation::Nominal,
+        ),
+        (
+            "sensor_only.perturbed",
+            "sensor hysteresis only, varied",
+            false,
+            Variation::Perturbed,
+        ),
+        (
+            "siso.nominal",
+            "actuator and sensor (Thm 5.1), nominal",
+            true,
+            Variation::Nominal,
+        ),
+        (
+            "siso.perturbed",
+            "actuator and sensor, varied",
+            true,
+            Variation::Perturbed,
+        ),
+    ] {
+        let config = PaperBConfig::demonstration(variation);
+        let trace = if actuator {
+            siso_loop(&config).map_err(e)?.run(&run).map_err(e)?
+        } else {
+            sensor_only_loop(&config).map_err(e)?.run(&run).map_err(e)?
+        };
+        let (enter, band, held) = band_entry(
+            &trace,
+            col(&trace, "ym1")?,
+            col(&trace, "xp2")?,
+            config.controller_period,
+        )?;
+        let o = Outcome {
+            enter,
+            band,
+            held,
+            estimation: estimation_error(&trace, &[0, 2, 3])?,
+            v_max: abs_max(col(&trace, "v1")?),
+        };
+        record(ctx, key, &o);
+        rows.push(row(label, &o));
+        if key == "siso.perturbed" {
+            fig3 = Some(trace);
+        }
+    }
+    let config = PaperBConfig::demonstration(Variation::IntersectionsOnly);
+    let mimo = mimo_loop(&config).map_err(e)?.run(&run).map_err(e)?;
+    let y2: Vec<f64> = col(&mimo, "xp3")?
+        .iter()
+        .zip(col(&mimo, "xp4")?)
+        .map(|(p, f)| p + f)
+        .collect();
+    let est = estimation_error(&mimo, &[0, 3])?;
+    for (j, y) in [col(&mimo, "xp2")?.to_vec(), y2].iter().enumerate() {
+        let (enter, band, held) = band_entry(
+            &mimo,
+            col(&mimo, &format!("ym{}", j + 1))?,
+            y,
+            config.controller_period,
+        )?;
+        let o = Outcome {
+            enter,
+            band,
+            held,
+            estimation: est,
+            v_max: abs_max(col(&mimo, &format!("v{}", j + 1))?),
+        };
+        record(ctx, &format!("mimo.channel{}", j + 1), &o);
+        rows.push(row(
+            &format!(
+                "MIMO (Thm 5.2), channel {} ({})",
+                j + 1,
+                if j == 0 { "r" } else { "p + φ" }
+            ),
+            &o,
+        ));
+    }
+    let config = PaperBConfig::demonstration(Variation::Perturbed);
+    let damper = yaw_damper_loop(&config).map_err(e)?.run(&run).map_err(e)?;
+    let (enter, band, held) = band_entry(
+        &damper,
+        col(&damper, "ym1")?,
+        col(&damper, "xp2")?,
+        config.controller_period,
+    )?;
+    let ym = col(&damper, "ym1")?;
+    let tail = abs_max(&ym[ym.len() * 3 / 4..]);
+    ctx.summary.number(
+        "paper_b.contrast.tail_max_abs_ym",
+        tail,
+        Check::Close {
+            rel: 0.1,
+            abs: 1e-3,
+        },
+    );
+    rows.push(row(
+        &format!(
+            "contrast: yaw damper (gain {YAW_DAMPER_GAIN}, washout {}), varied",
+            num(YAW_DAMPER_WASHOUT, 3)
+        ),
+        &Outcome {
+            enter,
+            band,
+            held,
+            estimation: f64::NAN,
+            v_max: abs_max(col(&damper, "v1")?),
+        },
+    ));
+    ctx.report.table(
+        &[
+            "run",
+            "enters the band at (s)",
+            "band |y_m| ≤ (rad/s)",
+            "max |y_m| after entry",
+            "max |x1 − x̂1|",
+            "max |v|",
+        ],
+        &rows,
+    );
+    ctx.report.para(&format!(
+        "The classical yaw damper (positive yaw-rate feedback through a washout, `b747.md`), \
+         with the same hysteretic actuator and sensor, does not zero the yaw rate: |y_m| over \
+         the last quarter of the run still reaches {} rad/s. The sliding-mode laws enter their \
+         band within the reaching time their derivation predicts and keep y_m there. The price \
+         is command size: the worst-case design over the whole uncertainty box asks for rudder \
+         commands up to {} rad (SISO) — far beyond a real rudder's ±0.5 rad; the design's own \
+         command range V = {COMMAND_RANGE} (MIMO: {MIMO_COMMAND_RANGE}) is what keeps its \
+         actuator bound valid. The MIMO design holds only with exact actuator slopes: with 15 % \
+         slope uncertainty the guaranteed command grew with the allowed command range and no \
+         consistent design was found. The vs-sim tests assert, for each of these runs, the \
+         band entry within the reaching-time bound, the estimation-error bound of eqs (4)–(5) \
+         and the zero-dynamics bound (7).",
+        num(tail, 3),
+        num(
+            rows.iter()
+                .take(4)
+                .filter_map(|r| r[5].parse::<f64>().ok())
+                .fold(0.0, f64::max),
+            3
+        )
+    ));
+
+    // Fig. 3 analog, on the varied SISO actuator-and-sensor run.
+    let trace = fig3.ok_or("no SISO run")?;
+    let labels = ["β", "p", "φ"];
+    let mut est_series = Vec::new();
+    let mut err_series = Vec::new();
+    for (i, &s) in [0usize, 2, 3].iter().enumerate() {
+        est_series.push(line(
+            &trace,
+            &format!("xp{}", s + 1),
+            &format!("{} actual", labels[i]),
+            2 * i,
+        )?);
+        est_series.push(line(
+            &trace,
+            &format!("x1_hat{}", i + 1),
+            &format!("{} estimated", labels[i]),
+            2 * i + 1,
+        )?);
+        let t = col(&trace, "t")?;
+        let x = col(&trace, &format!("xp{}", s + 1))?;
+        let xh = col(&trace, &format!("x1_hat{}", i + 1))?;
+        let pts: Vec<(f64, f64)> = t
+            .iter()
+            .zip(x.iter().zip(xh))
+            .map(|(t, (a, b))| (*t, a - b))
+            .collect();
+        err_series.push(Series::line(
+            format!("{} error", labels[i]),
+            thin(pts, 1600),
+            2 * i,
+        ));
+    }
+    let fig = Figure {
+        title: "Paper B, Fig. 3 analog: actuator and sensor hysteresis (varied), rudder → yaw rate"
+            .into(),
+        x_label: "t (s)".into(),
+        panels: vec![
+            Panel {
+                y_label: "x1 = [β, p, φ] and estimates".into(),
+                series: est_series,
+            },
+            Panel {
+                y_label: "estimation error x1 − x̂1".into(),
+                series: err_series,
+            },
+            Panel {
+                y_label: "y_m (rad/s)".into(),
+                series: vec![
+                    line(&trace, "ym1", "measured yaw rate", 1)?,
+                    line(&trace, "xp2", "true yaw rate", 0)?,
+                ],
+            },
+            Panel {
+                y_label: "v, u (rad)".into(),
+                series: vec![
+                    line(&trace, "v1", "command v", 4)?,
+                    line(&trace, "u1", "rudder u", 2)?,
+                ],
+            },
+        ],
+    };
+    let path = ctx.figure("paper_b_fig3.svg", &fig)?;
+    let t = col(&trace, "t")?;
+    let after = t.iter().position(|&x| x >= 1.0).unwrap_or(0);
+    let y_tail = abs_max(&col(&trace, "xp2")?[after..]);
+    let bound = siso_design(&PaperBConfig::demonstration(Variation::Perturbed), true)
+        .map_err(e)?
+        .sensor_error_bound()[0];
+    ctx.summary.number(
+        "paper_b.siso.perturbed.true_output_after_1s",
+        y_tail,
+        Check::AtMost(bound + LAYER),
+    );
+    ctx.report.para(&format!(
+        "What output zeroing through a hysteretic sensor can and cannot do: y_m is driven into \
+         the band, but the true yaw rate y settles wherever the sensor's loop hides it — after \
+         1 s |y| stays up to {} rad/s, within the design's bound on y − f̂_y⁻¹(y_m) plus the \
+         layer ({} + {LAYER}). The estimate of the unmeasured states is poor but bounded, as \
+         Theorem 4.1 predicts: the error is driven by the sensor and actuator uncertainty \
+         through the observer's error system (peak gains above).",
+        num(y_tail, 3),
+        num(bound, 3)
+    ));
+    ctx.report.figure(&path, "Estimated and actual unmeasured states, estimation error, measured output, command and actuator output.");
+    let loops = Figure {
+        title: "Hysteresis loops traced in the run".into(),
+        x_label: "input".into(),
+        panels: vec![
+            Panel {
+                y_label: "actuator: u against v".into(),
+                series: vec![xy(&trace, "v1", "u1", "", 4)?],
+            },
+            Panel {
+                y_label: "sensor: y_m against y".into(),
+                series: vec![xy(&trace, "xp2", "ym1", "", 1)?],
+            },
+        ],
+    };
+    let path = ctx.figure("paper_b_loops.svg", &loops)?;
+    ctx.report.figure(
+        &path,
+        "The actuator and sensor characteristics as traced by the run (true, varied parameters).",
+    );
+    let mimo_fig = Figure {
+        title: "Paper B, 2×2 MIMO: rudder and aileron, outputs r and p + φ".into(),
+        x_label: "t (s)".into(),
+        panels: vec![
+            Panel {
+                y_label: "y_m".into(),
+                series: vec![
+                    line(&mimo, "ym1", "y_m1 (r)", 0)?,
+                    line(&mimo, "ym2", "y_m2 (p + φ)", 1)?,
+                ],
+            },
+            Panel {
+                y_label: "commands v".into(),
+                series: vec![
+                    line(&mimo, "v1", "rudder", 0)?,
+                    line(&mimo, "v2", "aileron", 1)?,
+                ],
+            },
+        ],
+    };
+    let path = ctx.figure("paper_b_mimo.svg", &mimo_fig)?;
+    ctx.report.figure(&path, "The MIMO run.");
+    let contrast = Figure {
+        title: "Contrast: sliding-mode law vs classical yaw damper (same hysteresis, varied)"
+            .into(),
+        x_label: "t (s)".into(),
+        panels: vec![Panel {
+            y_label: "y_m (rad/s)".into(),
+            series: vec![
+                line(&trace, "ym1", "sliding mode (Thm 5.1)", 0)?,
+                line(&damper, "ym1", "yaw damper", 1)?,
+            ],
+        }],
+    };
+    let path = ctx.figure("paper_b_contrast.svg", &contrast)?;
+    ctx.report.figure(
+        &path,
+        "Measured yaw rate with the sliding-mode law and with the yaw damper.",
+    );
+    Ok(())
+}
