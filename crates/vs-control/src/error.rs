@@ -52,14 +52,18 @@ pub enum ControlError {
     },
     /// Paper B's Assumption 2.1 i) fails: `CB` is singular, so the output cannot be driven
     /// by the input directly and no sliding motion on `y = 0` exists.
-    #[error("Assumption 2.1 i) fails: det(CB) = 0 (reciprocal condition {rcond:.3e})")]
+    #[error(
+        "output zeroing needs det(CB) ≠ 0, but CB is singular (reciprocal condition {rcond:.3e})"
+    )]
     SingularOutputInputMatrix {
         /// Reciprocal condition number of CB.
         rcond: f64,
     },
     /// Paper B's Assumption 2.1 ii) fails: an invariant zero of (A, B, C) has a non-negative
     /// real part, so the motion on `y = 0` is not stable.
-    #[error("Assumption 2.1 ii) fails: invariant zero {zero} has a non-negative real part")]
+    #[error(
+        "output zeroing needs a minimum-phase plant, but invariant zero {zero} has a non-negative real part"
+    )]
     NonMinimumPhase {
         /// The offending invariant zero.
         zero: Complex64,

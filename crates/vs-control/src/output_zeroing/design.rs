@@ -318,7 +318,7 @@ impl OutputZeroingDesign {
     ) -> Result<OutputZeroingController<K, M, SensorOnlyLaw<M>>, ControlError> {
         if let Some(a) = &self.actuators {
             return Err(ControlError::ChannelCountMismatch {
-                what: "actuator boxes (Theorem 4.1 assumes ideal actuators)",
+                what: "actuator boxes (the sensor-only law assumes ideal actuators)",
                 expected: 0,
                 found: a.len(),
             });
@@ -346,7 +346,7 @@ impl OutputZeroingDesign {
             .actuators
             .as_deref()
             .ok_or(ControlError::ChannelCountMismatch {
-                what: "actuator boxes (Theorems 5.1 and 5.2 need them)",
+                what: "actuator boxes (the actuator-and-sensor laws need them)",
                 expected: M,
                 found: 0,
             })?;

@@ -52,7 +52,7 @@ fn close(a: Complex64, b: Complex64, tol: f64) -> bool {
 }
 
 #[test]
-fn assumption_2_1_on_the_747_matches_scipy() {
+fn plant_condition_on_the_747_matches_scipy() {
     // Values from tests/reference/paper_b_zeros.py (scipy QZ); 1e-8 covers the two QZ
     // implementations' rounding on a pencil of norm ≈ 3.
     let check = check_output_zeroing_plant(&rudder_to(LateralOutput::YawRate)).unwrap();

@@ -22,6 +22,7 @@ mod loop_a;
 mod loop_b;
 mod model_following_a;
 mod motor_a;
+mod names;
 mod plant_a;
 mod stepping;
 mod truth_a;
