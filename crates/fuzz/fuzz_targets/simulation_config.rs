@@ -93,8 +93,8 @@ impl Controller for SignLaw {
     fn reset(&mut self) {
         self.s = 0.0;
     }
-    fn diagnostic_names(&self) -> &'static [&'static str] {
-        &["S"]
+    fn diagnostic_names(&self) -> Vec<String> {
+        vec!["S".to_owned()]
     }
     fn diagnostics(&self, out: &mut [f64]) {
         out[0] = self.s;
