@@ -44,6 +44,7 @@ pub mod zeros;
 pub use error::DesignError;
 pub use faer::Mat;
 pub use num_complex::Complex64;
+pub use placement::PoleSet;
 pub use state_space::StateSpace;
 
 /// The README's examples, compiled and run as doctests.

@@ -12,8 +12,8 @@
 //! [`crate::sliding::sliding_mode_analysis`] on the original (A, B), must match the placed
 //! poles.
 
+use crate::PoleSet;
 use faer::{Mat, MatRef};
-use num_complex::Complex64;
 
 use crate::DesignError;
 use crate::dense::{check_finite, check_shape, inverse, relative_spectrum_distance};
@@ -105,9 +105,10 @@ impl SwitchingSurface {
 pub fn design_switching_surface(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
-    poles: &[Complex64],
+    poles: &(impl PoleSet + ?Sized),
     options: &SwitchingSurfaceOptions,
 ) -> Result<SwitchingSurface, DesignError> {
+    let poles = &*poles.to_poles();
     let regular_form = match &options.transform {
         Some(m) => RegularForm::with_transform(a, b, m.as_ref(), &options.regular_form)?,
         None => RegularForm::from_qr(a, b)?,

@@ -366,7 +366,7 @@ pub fn design_model_following_from_poles(
     plant: &UncertainPlant,
     a_m: MatRef<'_, f64>,
     b_m: MatRef<'_, f64>,
-    poles: &[num_complex::Complex64],
+    poles: &(impl vs_design::PoleSet + ?Sized),
     surface: &SwitchingSurfaceOptions,
     options: &ModelFollowingOptions,
 ) -> Result<(SwitchingSurface, ModelFollowingDesign), ControlError> {

@@ -84,7 +84,7 @@ impl ReducedOrderObserver {
     /// The placement errors of `place_observer` (as [`ControlError::Design`]).
     pub fn by_placement(
         coords: &OutputCoordinates,
-        poles: &[Complex64],
+        poles: &(impl vs_design::PoleSet + ?Sized),
         options: &PlacementOptions,
     ) -> Result<Self, ControlError> {
         let placed = place_observer(coords.a11(), coords.a21(), poles, options)?;

@@ -46,7 +46,7 @@ use crate::dense::{
 };
 
 pub use observer::{ObserverPlacement, place_observer};
-pub use poles::{CONJUGATE_TOLERANCE, MULTIPLICITY_TOLERANCE};
+pub use poles::{CONJUGATE_TOLERANCE, MULTIPLICITY_TOLERANCE, PoleSet};
 
 /// Which algorithm computes the gain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -228,6 +228,16 @@ struct PartialGain {
 ///   rank(B) ≥ 2);
 /// - the outcome: [`DesignError::IllConditioned`], [`DesignError::PlacementInaccurate`].
 pub fn place_poles(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    poles: &(impl PoleSet + ?Sized),
+    options: &PlacementOptions,
+) -> Result<Placement, DesignError> {
+    place_requested(a, b, &poles.to_poles(), options)
+}
+
+/// [`place_poles`] on a request already in complex form.
+fn place_requested(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     poles: &[Complex64],

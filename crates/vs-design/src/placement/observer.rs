@@ -9,6 +9,7 @@ use num_complex::Complex64;
 
 use super::{Placement, PlacementMethod, PlacementOptions, check_spectrum, place_poles};
 use crate::DesignError;
+use crate::PoleSet;
 use crate::dense::{check_finite, check_shape};
 
 /// An observer gain L (n×p) with `eig(A − L C)` = requested ∪ unobservable modes.
@@ -85,9 +86,10 @@ impl ObserverPlacement {
 pub fn place_observer(
     a: MatRef<'_, f64>,
     c: MatRef<'_, f64>,
-    poles: &[Complex64],
+    poles: &(impl PoleSet + ?Sized),
     options: &PlacementOptions,
 ) -> Result<ObserverPlacement, DesignError> {
+    let poles = &*poles.to_poles();
     if a.nrows() == a.ncols() {
         check_shape("C", c, c.nrows(), a.nrows())?;
     }

@@ -1,9 +1,55 @@
 //! Checks on a requested pole set: finiteness, complex-conjugate pairing, multiplicity against
 //! rank(B); and its arrangement into real poles and conjugate pairs for the methods.
 
+use std::borrow::Cow;
+
 use num_complex::Complex64;
 
 use crate::DesignError;
+
+/// A requested pole set, as a user writes it: real poles as plain `f64`s (`&[-4.0, -6.0]`),
+/// or complex ones as [`Complex64`] (both members of a conjugate pair given), in a slice, an
+/// array or a `Vec`. Every function that places poles takes `&impl PoleSet`.
+pub trait PoleSet {
+    /// The poles as complex numbers (borrowed when they already are).
+    fn to_poles(&self) -> Cow<'_, [Complex64]>;
+}
+
+impl PoleSet for [Complex64] {
+    fn to_poles(&self) -> Cow<'_, [Complex64]> {
+        Cow::Borrowed(self)
+    }
+}
+
+impl PoleSet for [f64] {
+    fn to_poles(&self) -> Cow<'_, [Complex64]> {
+        Cow::Owned(self.iter().map(|&re| Complex64::new(re, 0.0)).collect())
+    }
+}
+
+impl<const N: usize> PoleSet for [Complex64; N] {
+    fn to_poles(&self) -> Cow<'_, [Complex64]> {
+        Cow::Borrowed(self)
+    }
+}
+
+impl<const N: usize> PoleSet for [f64; N] {
+    fn to_poles(&self) -> Cow<'_, [Complex64]> {
+        self[..].to_poles()
+    }
+}
+
+impl PoleSet for Vec<Complex64> {
+    fn to_poles(&self) -> Cow<'_, [Complex64]> {
+        Cow::Borrowed(self)
+    }
+}
+
+impl PoleSet for Vec<f64> {
+    fn to_poles(&self) -> Cow<'_, [Complex64]> {
+        self[..].to_poles()
+    }
+}
 
 /// Relative distance within which the partner of a complex pole λ must lie from `conj(λ)`:
 /// `|μ − conj(λ)| ≤ CONJUGATE_TOLERANCE · max(1, |λ|)`. Poles computed by an eigenvalue
@@ -100,6 +146,21 @@ pub(crate) fn check_multiplicity(poles: &[Complex64], rank_b: usize) -> Result<(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod pole_set_tests {
+    use super::*;
+
+    #[test]
+    fn reals_and_complexes_give_the_same_request() {
+        let reals = [-4.0, -6.0];
+        let complexes = [Complex64::new(-4.0, 0.0), Complex64::new(-6.0, 0.0)];
+        assert_eq!(reals.to_poles(), complexes.to_poles());
+        assert_eq!(reals[..].to_poles(), vec![-4.0, -6.0].to_poles());
+        assert_eq!(complexes.to_vec().to_poles(), complexes[..].to_poles());
+        assert!(matches!(complexes.to_poles(), Cow::Borrowed(_)));
+    }
 }
 
 #[cfg(test)]

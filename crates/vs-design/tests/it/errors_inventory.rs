@@ -667,7 +667,7 @@ fn placement_checks_a_b_and_rank_options() {
         place_poles(
             Mat::<f64>::zeros(0, 0).as_ref(),
             Mat::<f64>::zeros(0, 1).as_ref(),
-            &[],
+            &[0.0; 0],
             &opts
         ),
         Err(DesignError::Empty { what: "A" })
