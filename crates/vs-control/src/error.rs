@@ -82,6 +82,19 @@ pub enum ControlError {
         /// Why.
         reason: &'static str,
     },
+    /// The plant layer refused the hysteresis of one channel (e.g. an initial actuator
+    /// state outside the nominal loop, or a sensor loop whose mid-curve is flat); the error
+    /// of vs-plant is kept as the source, with the element and channel it came from.
+    #[error("{role} hysteresis of channel {channel}: {source}")]
+    HysteresisChannel {
+        /// `"actuator"` or `"sensor"`.
+        role: &'static str,
+        /// The channel index.
+        channel: usize,
+        /// The refusal of vs-plant.
+        #[source]
+        source: PlantError,
+    },
     /// A list has the wrong length (one entry per channel is expected).
     #[error("{what} has {found} entries, {expected} expected")]
     ChannelCountMismatch {

@@ -1,12 +1,23 @@
 //! The per-channel hysteresis data the run-time laws carry: the nominal sensor inverse with
 //! its guaranteed error bound (Assumption 2.3 ii)), and the actuator's nominal element and
-//! guaranteed envelopes (Assumption 2.3 i)).
+//! guaranteed envelopes (Assumption 2.3 i)), the latter from
+//! [`vs_plant::nonlinear::hysteresis::envelope`].
 
+use vs_plant::PlantError;
 use vs_plant::block::ScalarElement;
-use vs_plant::nonlinear::{Hysteresis, Parameter, ParameterBox, SensorInverse};
+use vs_plant::nonlinear::{Hysteresis, HysteresisEnvelope, Parameter, ParameterBox, SensorInverse};
 
-use super::envelope::HysteresisEnvelope;
 use crate::ControlError;
+
+/// A refusal of vs-plant about the hysteresis of one channel, with the element and channel
+/// attached.
+fn in_channel(role: &'static str, channel: usize, source: PlantError) -> ControlError {
+    ControlError::HysteresisChannel {
+        role,
+        channel,
+        source,
+    }
+}
 
 /// A sensor channel: `ŷ = f̂_y⁻¹(y_m)` (mid-curve of the nominal loop) and a bound
 /// `|y − ŷ| ≤ δ̄_y(y_m)` valid for every parameter set of the box and every state of the loop.
@@ -23,7 +34,9 @@ impl SensorChannel {
     /// [`ControlError::UnsupportedHysteresis`] when a slope of the box (m_t or m_b at its
     /// lowest) is zero: the measured output would then stop moving while y moves, and the
     /// reaching argument `y_m ẏ_m = y_m f_y' ẏ` needs `f_y' > 0`;
-    /// [`ControlError::Plant`] when the nominal mid-curve is not strictly increasing.
+    /// [`ControlError::HysteresisChannel`] (role `"sensor"`, with the channel and the
+    /// [`PlantError::NotStrictlyIncreasing`] of vs-plant) when the nominal mid-curve is not
+    /// strictly increasing.
     pub fn new(parameters: ParameterBox, channel: usize) -> Result<Self, ControlError> {
         for p in [Parameter::MT, Parameter::MB] {
             let k = parameters.nominal().coefficients();
@@ -37,8 +50,9 @@ impl SensorChannel {
             }
         }
         Ok(Self {
-            inverse: SensorInverse::new(parameters.nominal())?,
-            envelope: HysteresisEnvelope::new(parameters, "sensor", channel)?,
+            inverse: SensorInverse::new(parameters.nominal())
+                .map_err(|source| in_channel("sensor", channel, source))?,
+            envelope: parameters.envelope(),
         })
     }
 
@@ -83,8 +97,9 @@ impl ActuatorChannel {
     /// Builds the channel; the nominal element starts at input `v0` and output `u0`.
     ///
     /// # Errors
-    /// [`ControlError::Plant`] when `u0` is outside the nominal loop at `v0`; the errors of
-    /// [`HysteresisEnvelope::new`].
+    /// [`ControlError::HysteresisChannel`] (role `"actuator"`, with the channel and the
+    /// refusal of [`Hysteresis::new`]) when `u0` is outside the nominal loop at `v0` or
+    /// either is not finite.
     pub fn new(
         parameters: ParameterBox,
         channel: usize,
@@ -92,8 +107,9 @@ impl ActuatorChannel {
         initial_output: f64,
     ) -> Result<Self, ControlError> {
         Ok(Self {
-            nominal: Hysteresis::new(*parameters.nominal(), initial_input, initial_output)?,
-            envelope: HysteresisEnvelope::new(parameters, "actuator", channel)?,
+            nominal: Hysteresis::new(*parameters.nominal(), initial_input, initial_output)
+                .map_err(|source| in_channel("actuator", channel, source))?,
+            envelope: parameters.envelope(),
         })
     }
 

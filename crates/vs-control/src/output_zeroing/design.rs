@@ -135,8 +135,8 @@ pub struct OutputZeroingDesign {
 ///
 /// # Errors
 /// [`ControlError::InvalidParameter`] for bad options; [`ControlError::ChannelCountMismatch`]
-/// when a list does not have one box per channel; the errors of [`SensorChannel::new`] and
-/// of the envelopes; [`ControlError::Design`] if the influence integrals fail.
+/// when a list does not have one box per channel; the errors of [`SensorChannel::new`];
+/// [`ControlError::Design`] if the influence integrals fail.
 pub fn design_output_zeroing(
     coords: OutputCoordinates,
     observer: ReducedOrderObserver,
@@ -174,12 +174,11 @@ pub fn design_output_zeroing(
         None => vec![0.0; m],
         Some(list) => list
             .iter()
-            .enumerate()
-            .map(|(i, b)| {
-                let env = super::envelope::HysteresisEnvelope::new(*b, "actuator", i)?;
-                Ok(env.largest_width(options.command_range, options.range_samples))
+            .map(|b| {
+                b.envelope()
+                    .largest_width(options.command_range, options.range_samples)
             })
-            .collect::<Result<Vec<_>, ControlError>>()?,
+            .collect(),
     };
     let influence = observer.influence()?;
     let l_norm = observer.gain().norm_l2();
@@ -377,7 +376,8 @@ impl OutputZeroingDesign {
     /// # Errors
     /// As [`OutputZeroingDesign::sensor_only_controller`], with
     /// [`ControlError::ChannelCountMismatch`] when there are no actuator boxes or m ≠ 1, and
-    /// [`ControlError::Plant`] for an initial output outside the nominal loop.
+    /// [`ControlError::HysteresisChannel`] (role `"actuator"`, with the channel) for an
+    /// initial output outside the nominal loop.
     pub fn siso_controller<const K: usize>(
         &self,
         sample_period: f64,

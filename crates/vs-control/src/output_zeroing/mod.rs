@@ -8,8 +8,10 @@
 //!   (A11, A12, A21, A22, B1, B2) of section III.
 //! - [`observer`]: the reduced-order observer (4) on `η = x1 + L y`, L by pole placement on
 //!   the dual pair, and the peak gains of its error system from the uncertainties.
-//! - [`envelope`]: the guaranteed envelopes of an uncertain hysteresis and the inverses law
-//!   (10) rests on; [`channels`]: the sensor and actuator channels built on them.
+//! - [`channels`]: the sensor and actuator channels, built on the guaranteed envelopes of an
+//!   uncertain hysteresis and the inverses law (10) rests on
+//!   ([`vs_plant::nonlinear::hysteresis::envelope`], re-exported here as
+//!   [`HysteresisEnvelope`]).
 //! - [`runtime`]: the sampled observer (exact ZOH at the controller period), the known part
 //!   φ0 of ẏ and its uncertainty bound Ψ, and the controller shell.
 //! - [`sensor_only`] (Theorem 4.1), [`siso`] (Theorem 5.1, law (10)), [`mimo`]
@@ -20,7 +22,6 @@
 pub mod channels;
 pub mod coordinates;
 pub mod design;
-pub mod envelope;
 pub mod mimo;
 pub mod observer;
 pub mod plant_check;
@@ -32,10 +33,10 @@ pub use crate::model_following::SwitchingFunction;
 pub use channels::{ActuatorChannel, SensorChannel};
 pub use coordinates::OutputCoordinates;
 pub use design::{OutputZeroingDesign, OutputZeroingOptions, design_output_zeroing};
-pub use envelope::HysteresisEnvelope;
 pub use mimo::MimoHysteresisLaw;
 pub use observer::{ObserverInfluence, ReducedOrderObserver};
 pub use plant_check::{PlantCheck, check_assumption_2_1};
 pub use runtime::{LawInputs, OutputZeroingController, ZeroingLaw};
 pub use sensor_only::SensorOnlyLaw;
 pub use siso::SisoHysteresisLaw;
+pub use vs_plant::nonlinear::HysteresisEnvelope;

@@ -9,7 +9,7 @@
 //! Because the output of the hysteresis always lies between `F_asc(v)` and `F_desc(v)`, the
 //! command v is taken where the guaranteed envelope of the uncertain loop meets the demanded
 //! level: the smallest v with `L(v) ≥ k/|B2|`, or the largest v with `U(v) ≤ −k/|B2|`
-//! ([`super::envelope`]). The branch on which L (or U) meets the level is the branch the
+//! ([`vs_plant::nonlinear::hysteresis::envelope`]). The branch on which L (or U) meets the level is the branch the
 //! actuator output is guaranteed to be on, chosen region by region from the corner ranges
 //! (the extremal points v1…v4 of law (10)), and the branch bounds δ̄_b play the role of the
 //! margins (9). With a boundary layer of width φ the command is interpolated between the two

@@ -347,17 +347,20 @@ fn observer_and_channels() {
         })
     ));
     assert!(matches!(
-        ActuatorChannel::new(loop_box(0.1), 0, 0.0, 5.0),
-        Err(ControlError::Plant(
-            PlantError::InitialOutputOutsideLoop { .. }
-        ))
+        ActuatorChannel::new(loop_box(0.1), 3, 0.0, 5.0),
+        Err(ControlError::HysteresisChannel {
+            role: "actuator",
+            channel: 3,
+            source: PlantError::InitialOutputOutsideLoop { .. }
+        })
     ));
     assert!(matches!(
         ActuatorChannel::new(loop_box(0.1), 0, f64::NAN, 0.0),
-        Err(ControlError::Plant(PlantError::InvalidParameter {
-            name: "v0",
-            ..
-        }))
+        Err(ControlError::HysteresisChannel {
+            role: "actuator",
+            channel: 0,
+            source: PlantError::InvalidParameter { name: "v0", .. }
+        })
     ));
 }
 
@@ -484,9 +487,11 @@ fn output_zeroing_controllers() {
     ));
     assert!(matches!(
         with_actuator.mimo_controller::<3, 1>(0.01, [(0.0, 5.0)]),
-        Err(ControlError::Plant(
-            PlantError::InitialOutputOutsideLoop { .. }
-        ))
+        Err(ControlError::HysteresisChannel {
+            role: "actuator",
+            channel: 0,
+            source: PlantError::InitialOutputOutsideLoop { .. }
+        })
     ));
     assert_eq!(
         parameter_of(with_actuator.mimo_controller::<3, 1>(-1.0, [(0.0, 0.0)])),

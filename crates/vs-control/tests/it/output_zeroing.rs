@@ -244,7 +244,11 @@ fn bad_input_is_refused_with_its_variant() {
     // An initial actuator output outside the nominal loop.
     assert!(matches!(
         with_actuator.siso_controller::<3>(0.01, (0.0, 5.0)),
-        Err(ControlError::Plant(_))
+        Err(ControlError::HysteresisChannel {
+            role: "actuator",
+            channel: 0,
+            source: vs_plant::PlantError::InitialOutputOutsideLoop { .. }
+        })
     ));
     // A complement that makes [N; C] singular, and an unstable L.
     let sys = rudder_to(LateralOutput::YawRate);

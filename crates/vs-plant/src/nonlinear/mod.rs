@@ -18,8 +18,8 @@ pub use backlash::{Backlash, PlayState};
 pub use dead_zone::DeadZone;
 pub use friction::{Friction, FrictionSign};
 pub use hysteresis::{
-    Branch, Deviation, Hysteresis, HysteresisCoefficients, HysteresisParams, HysteresisState,
-    Parameter, ParameterBox, SensorEstimate, SensorInverse,
+    Branch, Deviation, Hysteresis, HysteresisCoefficients, HysteresisEnvelope, HysteresisParams,
+    HysteresisState, Parameter, ParameterBox, SensorEstimate, SensorInverse,
 };
 pub use relay::{Relay, RelayState};
 pub use saturation::Saturation;

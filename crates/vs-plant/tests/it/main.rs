@@ -16,6 +16,7 @@ mod describing_function;
 mod errors_inventory;
 mod gear;
 mod hysteresis;
+mod hysteresis_envelope;
 mod integrate;
 mod numerical_limits;
 mod paper_a;

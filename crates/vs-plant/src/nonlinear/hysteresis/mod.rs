@@ -8,15 +8,20 @@
 //!   `F_asc`, `F_desc`;
 //! - [`motion`]: the motion rule and the [`Hysteresis`] element;
 //! - [`inverse`]: branch inverses and the nominal sensor inverse `f̂_y⁻¹`;
-//! - [`uncertainty`]: the [`ParameterBox`] and the bounds on `f − f̂`.
+//! - [`uncertainty`]: the [`ParameterBox`] and the bounds on `f − f̂`;
+//! - [`envelope`]: the guaranteed envelopes of a box, `L ≤ F_asc,p` and `U ≥ F_desc,p` for
+//!   every parameter set p in it, and their inverses (the inputs that guarantee an output
+//!   level, and the inputs consistent with a reading), in [`HysteresisEnvelope`].
 
 mod coefficients;
+pub mod envelope;
 pub mod inverse;
 pub mod motion;
 pub mod params;
 mod piecewise;
 pub mod uncertainty;
 
+pub use envelope::HysteresisEnvelope;
 pub use inverse::{SensorEstimate, SensorInverse};
 pub use motion::{Hysteresis, HysteresisState};
 pub use params::{Branch, Corners, HysteresisCoefficients, HysteresisParams, Parameter, Point};

@@ -11,6 +11,7 @@
 //! by interval arithmetic (sound, possibly pessimistic). Floating-point rounding in the
 //! enclosure is covered by a relative margin of `8 ε`.
 
+use super::envelope::HysteresisEnvelope;
 use super::params::{Branch, HysteresisCoefficients, HysteresisParams, Parameter};
 use crate::PlantError;
 
@@ -111,6 +112,19 @@ impl ParameterBox {
     /// The nominal parameters: the nominal characteristic `f̂`.
     pub fn nominal(&self) -> &HysteresisParams {
         &self.nominal
+    }
+
+    /// The nominal coefficients (those given to [`ParameterBox::new`]): the centre of the
+    /// box. Unlike [`HysteresisParams::coefficients`] this is never `None`, since a box is
+    /// always built from ten finite coefficients.
+    pub fn nominal_coefficients(&self) -> HysteresisCoefficients {
+        self.centre
+    }
+
+    /// The guaranteed envelopes of the box and their inverses
+    /// ([`HysteresisEnvelope::new`]).
+    pub fn envelope(&self) -> HysteresisEnvelope {
+        HysteresisEnvelope::new(*self)
     }
 
     /// The deviation radius of one parameter.

@@ -1,0 +1,79 @@
+//! The parameter boxes the unit tests of the envelopes share: a loop with well separated
+//! corners under 15 % slope and 35 % intercept deviations, and a narrow sensor-like loop under
+//! the same deviations, with the valid vertices of the first box.
+
+#![allow(clippy::unwrap_used)]
+
+use crate::nonlinear::hysteresis::{
+    Deviation, HysteresisCoefficients, HysteresisParams, Parameter, ParameterBox,
+};
+
+/// The nominal coefficients of [`uncertain`].
+pub(super) fn nominal() -> HysteresisCoefficients {
+    HysteresisCoefficients {
+        m_t: 0.2,
+        m_l: 2.5,
+        m_r: 2.0,
+        m_b: 0.1,
+        m_s: 1.0,
+        m_i: 1.2,
+        c_t: 0.15,
+        c_l: -0.08,
+        c_r: 0.1,
+        c_b: -0.2,
+    }
+}
+
+/// The loop of [`nominal`], slopes ±15 % and intercepts ±35 %.
+pub(super) fn uncertain() -> ParameterBox {
+    let mut d = Vec::new();
+    for p in Parameter::ALL {
+        let r = match p {
+            Parameter::CT | Parameter::CL | Parameter::CR | Parameter::CB => 0.35,
+            _ => 0.15,
+        };
+        d.push((p, Deviation::Relative(r)));
+    }
+    ParameterBox::new(nominal(), &d).unwrap()
+}
+
+/// Vertices of the full box that are valid parameter sets (corner order may fail at a
+/// few; those are not hystereses of the model and are skipped).
+pub(super) fn vertices(bx: &ParameterBox) -> Vec<HysteresisParams> {
+    let k0 = nominal();
+    (0..1024_u32)
+        .filter_map(|vertex| {
+            let mut k = k0;
+            for (bit, &p) in Parameter::ALL.iter().enumerate() {
+                let s = if vertex & (1 << bit) == 0 { -1.0 } else { 1.0 };
+                k = k.with(p, k0.get(p) + s * bx.radius(p));
+            }
+            HysteresisParams::new(k).ok()
+        })
+        .collect()
+}
+
+/// A narrow loop (intercepts ±0.02, shallow top and bottom) under the same deviations.
+pub(super) fn sensor_box() -> ParameterBox {
+    let k = HysteresisCoefficients {
+        m_t: 0.3,
+        m_l: 1.2,
+        m_r: 1.0,
+        m_b: 0.25,
+        m_s: 1.0,
+        m_i: 1.0,
+        c_t: 0.02,
+        c_l: -0.02,
+        c_r: 0.02,
+        c_b: -0.02,
+    };
+    let mut d = Vec::new();
+    for p in Parameter::ALL {
+        let r = match p {
+            Parameter::CT | Parameter::CL | Parameter::CR | Parameter::CB => 0.35,
+            _ => 0.15,
+        };
+        d.push((p, Deviation::Relative(r)));
+    }
+    ParameterBox::new(k, &d).unwrap()
+}
