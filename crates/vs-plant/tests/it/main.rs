@@ -14,4 +14,5 @@ mod b747;
 mod describing_function;
 mod errors_inventory;
 mod hysteresis;
+mod hysteresis_envelope;
 mod numerical_limits;
