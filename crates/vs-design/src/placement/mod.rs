@@ -7,12 +7,12 @@
 //! reduced-order observer, eq. (4). The methods are:
 //!
 //! - single input: Ackermann's formula, or the same formula evaluated on the controller
-//!   Hessenberg form reached by orthogonal transformations ([`siso`]);
+//!   Hessenberg form reached by orthogonal transformations (`siso`);
 //! - several inputs: the robust eigenstructure assignment of Kautsky, Nichols and Van Dooren
 //!   (1985), method 0, which chooses the closed-loop eigenvectors as orthogonal as the
-//!   admissible subspaces allow ([`robust`]);
+//!   admissible subspaces allow (`robust`);
 //! - a pair that is not completely controllable is split by the staircase decomposition,
-//!   placed on its controllable part and mapped back ([`partial`]).
+//!   placed on its controllable part and mapped back (`partial`).
 //!
 //! Every result is checked on the closed loop: its eigenvalues are recomputed from `A − B K`,
 //! and a miss beyond [`PlacementOptions::tolerance`] is an error, never a result.
