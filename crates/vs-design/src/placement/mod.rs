@@ -7,12 +7,12 @@
 //! reduced-order observer, eq. (4). The methods are:
 //!
 //! - single input: Ackermann's formula, or the same formula evaluated on the controller
-//!   Hessenberg form reached by orthogonal transformations ([`siso`]);
+//!   Hessenberg form reached by orthogonal transformations (`siso`);
 //! - several inputs: the robust eigenstructure assignment of Kautsky, Nichols and Van Dooren
 //!   (1985), method 0, which chooses the closed-loop eigenvectors as orthogonal as the
-//!   admissible subspaces allow ([`robust`]);
+//!   admissible subspaces allow (`robust`);
 //! - a pair that is not completely controllable is split by the staircase decomposition,
-//!   placed on its controllable part and mapped back ([`partial`]).
+//!   placed on its controllable part and mapped back (`partial`).
 //!
 //! Every result is checked on the closed loop: its eigenvalues are recomputed from `A − B K`,
 //! and a miss beyond [`PlacementOptions::tolerance`] is an error, never a result.
@@ -46,7 +46,7 @@ use crate::dense::{
 };
 
 pub use observer::{ObserverPlacement, place_observer};
-pub use poles::{CONJUGATE_TOLERANCE, MULTIPLICITY_TOLERANCE};
+pub use poles::{CONJUGATE_TOLERANCE, MULTIPLICITY_TOLERANCE, PoleSet};
 
 /// Which algorithm computes the gain.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -228,6 +228,16 @@ struct PartialGain {
 ///   rank(B) ≥ 2);
 /// - the outcome: [`DesignError::IllConditioned`], [`DesignError::PlacementInaccurate`].
 pub fn place_poles(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    poles: &(impl PoleSet + ?Sized),
+    options: &PlacementOptions,
+) -> Result<Placement, DesignError> {
+    place_requested(a, b, &poles.to_poles(), options)
+}
+
+/// [`place_poles`] on a request already in complex form.
+fn place_requested(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     poles: &[Complex64],
