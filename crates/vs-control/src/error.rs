@@ -92,6 +92,59 @@ pub enum ControlError {
         /// Entries given.
         found: usize,
     },
+    /// The input gain of a sliding surface (`C B` of `S = C x`, `G B` of an integral surface,
+    /// or `Bᵀ B` of a matched-disturbance check) is singular: S cannot be steered by u and no
+    /// equivalent control exists.
+    #[error(
+        "{what} is singular (reciprocal condition {rcond:.3e} ≤ {limit:.1e}): the surface cannot be steered by the input"
+    )]
+    SingularSurfaceInput {
+        /// Which product (`"C B"`, `"G B"` or `"Bᵀ B"`).
+        what: &'static str,
+        /// Its reciprocal condition number σ_min/σ_max.
+        rcond: f64,
+        /// The threshold at or below which it counts as singular.
+        limit: f64,
+    },
+    /// A disturbance direction is not in the range of B (not matched): no switching gain
+    /// can reject it on the surface.
+    #[error(
+        "disturbance direction {column} is not matched: ‖(I − B B⁺) d‖/‖d‖ = {residual:.3e} > {tolerance:.1e}"
+    )]
+    UnmatchedDisturbance {
+        /// The column of the direction matrix.
+        column: usize,
+        /// Relative part of the column outside range(B).
+        residual: f64,
+        /// The tolerance it exceeds.
+        tolerance: f64,
+    },
+    /// The reference model cannot be followed exactly: `(A_r − A) x_ref + B_r r` leaves the
+    /// range of B, so the tracking error does not vanish on the surface.
+    #[error(
+        "reference model not matched: ‖(I − B B⁺)[A_r − A, B_r]‖ = {residual:.3e} > {tolerance:.3e}"
+    )]
+    UnmatchedReference {
+        /// Norm of the part outside range(B).
+        residual: f64,
+        /// The tolerance it exceeds.
+        tolerance: f64,
+    },
+    /// The switching gain that the stated bounds need exceeds the gain limit: the reaching
+    /// condition `Sᵀ Ṡ ≤ −η ‖S‖` cannot be guaranteed.
+    #[error("switching gain {required:.4e} needed by the bounds exceeds the limit {limit:.4e}")]
+    GainLimitTooLow {
+        /// `η + ‖C B‖ (α X + β)`, the gain needed on the whole region ‖x‖ ≤ X.
+        required: f64,
+        /// The limit given.
+        limit: f64,
+    },
+    /// A part designed for one plant was given with another (different A or B).
+    #[error("the {what} was designed for a different plant (A, B)")]
+    PlantMismatch {
+        /// Which part.
+        what: &'static str,
+    },
     /// An error of the design layer (dimensions, singular CB, placement, …).
     #[error(transparent)]
     Design(#[from] DesignError),

@@ -11,6 +11,7 @@ pub mod controller;
 mod error;
 pub mod model_following;
 pub mod output_zeroing;
+pub mod sliding_mode;
 
 pub use controller::{Controller, LoopMeasurement};
 pub use error::ControlError;

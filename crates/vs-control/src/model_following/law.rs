@@ -14,54 +14,8 @@
 
 use nalgebra::{SMatrix, SVector};
 
-use crate::{ControlError, Controller, LoopMeasurement};
-
-/// The switching function σ applied component-wise to S.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum SwitchingFunction {
-    /// `sgn(S_i)` (with `sgn(0) = 0`): ideal sliding, chattering under sampling.
-    Sign,
-    /// `sat(S_i / φ)`: a boundary layer of half-width φ > 0.
-    BoundaryLayer {
-        /// The layer half-width φ.
-        width: f64,
-    },
-}
-
-impl SwitchingFunction {
-    /// Checks the layer width.
-    ///
-    /// # Errors
-    /// [`ControlError::InvalidParameter`] for a non-positive or non-finite width.
-    pub fn validate(&self) -> Result<(), ControlError> {
-        match *self {
-            Self::Sign => Ok(()),
-            Self::BoundaryLayer { width } if width.is_finite() && width > 0.0 => Ok(()),
-            Self::BoundaryLayer { width } => Err(ControlError::InvalidParameter {
-                name: "boundary layer width",
-                value: width,
-                requirement: "finite and positive",
-            }),
-        }
-    }
-
-    /// σ(s).
-    #[inline]
-    pub fn apply(&self, s: f64) -> f64 {
-        match *self {
-            Self::Sign => {
-                if s > 0.0 {
-                    1.0
-                } else if s < 0.0 {
-                    -1.0
-                } else {
-                    0.0
-                }
-            }
-            Self::BoundaryLayer { width } => (s / width).clamp(-1.0, 1.0),
-        }
-    }
-}
+pub use crate::sliding_mode::SwitchingFunction;
+use crate::{Controller, LoopMeasurement};
 
 /// What the controller measures at a sample: model state, plant state, model input and the
 /// measured exogenous input F̂ (zero when it is not measured).
@@ -188,7 +142,9 @@ impl<const N: usize, const M: usize, const Q: usize, const ND: usize>
                     0.0
                 }
             }),
-            SwitchingFunction::BoundaryLayer { .. } => s.map(|si| self.switching.apply(si) * k),
+            // The other functions through their one definition (the unit-vector law on the
+            // whole of S).
+            _ => self.switching.apply_vector(&s) * k,
         };
         self.last_s = s;
         self.last_gain = k;

@@ -18,7 +18,7 @@ use super::runtime::{ObserverMatrices, OutputZeroingController};
 use super::sensor_only::SensorOnlyLaw;
 use super::siso::SisoHysteresisLaw;
 use crate::ControlError;
-use crate::model_following::SwitchingFunction;
+use crate::sliding_mode::SwitchingFunction;
 
 /// Options of the output-zeroing design, with documented defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]

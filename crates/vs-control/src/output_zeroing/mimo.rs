@@ -19,7 +19,7 @@ use nalgebra::{SMatrix, SVector};
 use super::channels::ActuatorChannel;
 use super::runtime::{LawInputs, ZeroingLaw};
 use super::sensor_only::switching_gain;
-use crate::model_following::SwitchingFunction;
+use crate::sliding_mode::SwitchingFunction;
 
 /// The law of Theorem 5.2.
 #[derive(Debug, Clone, Copy, PartialEq)]

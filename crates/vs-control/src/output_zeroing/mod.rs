@@ -28,7 +28,7 @@ pub mod runtime;
 pub mod sensor_only;
 pub mod siso;
 
-pub use crate::model_following::SwitchingFunction;
+pub use crate::sliding_mode::SwitchingFunction;
 pub use channels::{ActuatorChannel, SensorChannel};
 pub use coordinates::OutputCoordinates;
 pub use design::{OutputZeroingDesign, OutputZeroingOptions, design_output_zeroing};

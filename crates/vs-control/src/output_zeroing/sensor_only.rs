@@ -13,7 +13,7 @@
 use nalgebra::{SMatrix, SVector};
 
 use super::runtime::{LawInputs, ZeroingLaw};
-use crate::model_following::SwitchingFunction;
+use crate::sliding_mode::SwitchingFunction;
 
 /// The law of Theorem 4.1 on fixed-size matrices.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -21,7 +21,7 @@ use nalgebra::SVector;
 use super::channels::ActuatorChannel;
 use super::runtime::{LawInputs, ZeroingLaw};
 use super::sensor_only::switching_gain;
-use crate::model_following::SwitchingFunction;
+use crate::sliding_mode::SwitchingFunction;
 
 /// The command that guarantees the sliding condition for the sign `side` of `y_m`
 /// (`+1` or `−1`), or `None` if the envelope reaches the level in no region.
@@ -82,13 +82,14 @@ impl ZeroingLaw<1> for SisoHysteresisLaw {
         let s = self.switching.apply(y_m);
         let plus = guaranteed_command(&self.actuator, self.b2, k, 1.0);
         let minus = guaranteed_command(&self.actuator, self.b2, k, -1.0);
-        let v = match (plus, minus, self.switching) {
-            (Some(p), Some(m), SwitchingFunction::BoundaryLayer { .. }) => {
-                m + 0.5 * (1.0 + s) * (p - m)
-            }
-            (Some(p), _, SwitchingFunction::Sign) if y_m > 0.0 => p,
-            (_, Some(m), SwitchingFunction::Sign) if y_m < 0.0 => m,
-            (Some(p), Some(m), SwitchingFunction::Sign) => 0.5 * (p + m),
+        // Sign (and the unit vector without a layer, which is the sign on one channel)
+        // picks an edge command; a continuous σ interpolates between both.
+        let discontinuous = self.switching.is_discontinuous();
+        let v = match (plus, minus) {
+            (Some(p), Some(m)) if !discontinuous => m + 0.5 * (1.0 + s) * (p - m),
+            (Some(p), _) if discontinuous && y_m > 0.0 => p,
+            (_, Some(m)) if discontinuous && y_m < 0.0 => m,
+            (Some(p), Some(m)) if discontinuous => 0.5 * (p + m),
             _ => {
                 self.infeasible = true;
                 return SVector::<f64, 1>::new(self.last_command);
