@@ -6,6 +6,9 @@
     clippy::panic
 )]
 
+mod allocation;
 mod errors_inventory;
+mod examples;
 mod model_following;
 mod output_zeroing;
+mod sliding_mode;
