@@ -5,8 +5,6 @@
 //! theory-derived bounds they are checked against (the reaching-time bound of the design,
 //! the band |S| stays in after reaching, which the sample period implies).
 
-#![allow(dead_code, clippy::print_stdout)]
-
 use std::error::Error;
 
 use nalgebra::{SVector, Vector2, Vector4};
@@ -138,7 +136,7 @@ pub(crate) fn cart_pole() -> Result<ExampleRun, Box<dyn Error>> {
         .with_uncertainty(uncertainty);
     let design = design_regulator(&sys, &surface, &options)?;
     let c = vs_design::dense::to_static::<1, 4>("C", surface.c())?;
-    let s0 = (c * x0)[0];
+    let s0 = (c * x0).x;
     let k_max = design.switching_gain().at(x0.norm());
     let band = 3.0 * k_max * sample_period;
     let reaching_time_bound = design.reaching_time_bound(&[s0]) + sample_period;

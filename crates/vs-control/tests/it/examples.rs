@@ -4,7 +4,7 @@
 //! by at most `k T_c` plus the drift of the held equivalent control, of the same order), and
 //! a final state that the sliding poles have driven to a small fraction of the initial one.
 
-#[allow(dead_code, unreachable_pub, clippy::print_stdout)]
+#[allow(dead_code)]
 #[path = "../../examples/common/mod.rs"]
 mod common;
 
