@@ -184,7 +184,7 @@ impl<const K: usize, const M: usize, Law: ZeroingLaw<M>> Controller
     }
 
     /// Channel diagnostics first (`y_hat`, `Psi`, `phi0_`, `u_hat`, `k` per output, e.g.
-    /// `y_hat1`, `phi0_2`), then the first [`MAX_X1_DIAGNOSTICS`] entries of `x1_hat`.
+    /// `y_hat1`, `phi0_2`), then the first `MAX_X1_DIAGNOSTICS` entries of `x1_hat`.
     fn diagnostic_names(&self) -> Vec<String> {
         let channels = (1..=M).flat_map(|i| CHANNEL_NAMES.iter().map(move |n| format!("{n}{i}")));
         let estimates = (1..=K.min(MAX_X1_DIAGNOSTICS)).map(|i| format!("x1_hat{i}"));

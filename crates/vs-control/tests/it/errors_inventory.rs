@@ -513,3 +513,260 @@ fn output_coordinates_refuse_more_outputs_than_states() {
         "{err:?}"
     );
 }
+
+mod sliding_mode_refusals {
+    use super::mat;
+    use vs_control::ControlError;
+    use vs_control::sliding_mode::{
+        IntegralSurfaceDesign, MatchedUncertainty, ReachingLaw, SlidingModeOptions,
+        SwitchingFunction, SwitchingGain, SwitchingMatrix, design_integral_regulator,
+        design_integral_tracker, design_regulator, design_tracker, reference_feedforward,
+    };
+    use vs_design::{DesignError, StateSpace};
+
+    fn plant() -> StateSpace {
+        StateSpace::from_pair(mat(&[&[0.0, 1.0], &[0.0, -1.0]]), mat(&[&[0.0], &[2.0]])).unwrap()
+    }
+
+    fn options() -> SlidingModeOptions {
+        SlidingModeOptions::new(1e-3, ReachingLaw::constant_rate(1.0).unwrap())
+    }
+
+    #[test]
+    fn switching_functions_and_reaching_laws() {
+        for (result, expected) in [
+            (
+                SwitchingFunction::boundary_layer(0.0),
+                "boundary layer width",
+            ),
+            (SwitchingFunction::sigmoid(f64::NAN), "sigmoid delta"),
+            (SwitchingFunction::tanh(-1.0), "tanh width"),
+            (SwitchingFunction::unit_vector(-0.1), "unit vector delta"),
+        ] {
+            assert!(
+                matches!(result, Err(ControlError::InvalidParameter { name, .. }) if name == expected)
+            );
+        }
+        for (result, expected) in [
+            (ReachingLaw::constant_rate(0.0), "reaching rate"),
+            (ReachingLaw::exponential(1.0, 0.0), "reaching decay"),
+            (ReachingLaw::power_rate(1.0, 0.0), "reaching exponent"),
+        ] {
+            assert!(
+                matches!(result, Err(ControlError::InvalidParameter { name, .. }) if name == expected)
+            );
+        }
+        let bad = SlidingModeOptions::new(0.0, ReachingLaw::constant_rate(1.0).unwrap());
+        assert!(matches!(
+            bad.validate(),
+            Err(ControlError::InvalidParameter {
+                name: "sample_period",
+                ..
+            })
+        ));
+        let c = SwitchingMatrix::new(&plant(), mat(&[&[1.0, 1.0]]).as_ref()).unwrap();
+        assert!(matches!(
+            design_regulator(&plant(), &c, &bad),
+            Err(ControlError::InvalidParameter {
+                name: "sample_period",
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn switching_matrices() {
+        let p = plant();
+        assert!(matches!(
+            SwitchingMatrix::new(&p, mat(&[&[1.0, 1.0, 0.0]]).as_ref()),
+            Err(ControlError::Design(DesignError::DimensionMismatch {
+                what: "C",
+                ..
+            }))
+        ));
+        assert!(matches!(
+            SwitchingMatrix::new(&p, super::with_nan(1, 2).as_ref()),
+            Err(ControlError::Design(DesignError::NonFinite {
+                what: "C",
+                ..
+            }))
+        ));
+        assert!(matches!(
+            SwitchingMatrix::new(&p, mat(&[&[1.0, 0.0]]).as_ref()),
+            Err(ControlError::SingularSurfaceInput { what: "C B", .. })
+        ));
+        assert!(matches!(
+            SwitchingMatrix::from_real_poles(&p, &[-1.0, -2.0]),
+            Err(ControlError::Design(DesignError::PoleCountMismatch { .. }))
+        ));
+        let c = SwitchingMatrix::from_real_poles(&p, &[-1.0]).unwrap();
+        assert!(matches!(
+            c.linear_surface::<1, 3>(),
+            Err(ControlError::Design(DesignError::DimensionMismatch {
+                what: "C",
+                ..
+            }))
+        ));
+        let design = design_regulator(&p, &c, &options()).unwrap();
+        assert!(matches!(
+            design.controller::<3, 1>(),
+            Err(ControlError::Design(DesignError::DimensionMismatch { .. }))
+        ));
+    }
+
+    #[test]
+    fn bounds_and_gains() {
+        let p = plant();
+        assert!(matches!(
+            MatchedUncertainty::new(-1.0, 0.0),
+            Err(ControlError::InvalidParameter {
+                name: "state_gain",
+                ..
+            })
+        ));
+        assert!(matches!(
+            MatchedUncertainty::new(0.0, f64::INFINITY),
+            Err(ControlError::InvalidParameter { name: "offset", .. })
+        ));
+        assert!(matches!(
+            MatchedUncertainty::from_disturbance(&p, mat(&[&[1.0]]).as_ref(), 1.0),
+            Err(ControlError::Design(DesignError::DimensionMismatch {
+                what: "D",
+                ..
+            }))
+        ));
+        assert!(matches!(
+            MatchedUncertainty::from_disturbance(&p, mat(&[&[0.0], &[1.0]]).as_ref(), -1.0),
+            Err(ControlError::InvalidParameter { name: "bound", .. })
+        ));
+        assert!(matches!(
+            MatchedUncertainty::from_disturbance(&p, mat(&[&[1.0], &[0.0]]).as_ref(), 1.0),
+            Err(ControlError::UnmatchedDisturbance { column: 0, .. })
+        ));
+        let dependent = StateSpace::from_pair(
+            mat(&[&[0.0, 1.0], &[0.0, 0.0]]),
+            mat(&[&[0.0, 0.0], &[1.0, 1.0]]),
+        )
+        .unwrap();
+        assert!(matches!(
+            MatchedUncertainty::from_disturbance(&dependent, mat(&[&[0.0], &[1.0]]).as_ref(), 1.0),
+            Err(ControlError::SingularSurfaceInput { what: "Bᵀ B", .. })
+        ));
+        let u = MatchedUncertainty::new(1.0, 1.0).unwrap();
+        assert!(matches!(
+            SwitchingGain::design(1.0, 1.0, u, Some(0.0), Some(1.0)),
+            Err(ControlError::InvalidParameter {
+                name: "gain_limit",
+                ..
+            })
+        ));
+        assert!(matches!(
+            SwitchingGain::design(1.0, 1.0, u, Some(10.0), Some(-1.0)),
+            Err(ControlError::InvalidParameter {
+                name: "state_bound",
+                ..
+            })
+        ));
+        assert!(matches!(
+            SwitchingGain::design(1.0, 1.0, u, Some(10.0), None),
+            Err(ControlError::InvalidParameter {
+                name: "state_bound",
+                ..
+            })
+        ));
+        assert!(matches!(
+            SwitchingGain::design(1.0, 1.0, u, Some(2.5), Some(1.0)),
+            Err(ControlError::GainLimitTooLow { .. })
+        ));
+        // The same refusal through a design: ‖C B‖ = 2, 1 + 2 (1 · 1 + 1) = 5 > 4.
+        let c = SwitchingMatrix::from_real_poles(&p, &[-1.0]).unwrap();
+        let limited = options()
+            .with_uncertainty(u)
+            .with_gain_limit(4.0, Some(1.0));
+        assert!(matches!(
+            design_regulator(&p, &c, &limited),
+            Err(ControlError::GainLimitTooLow { required, limit: 4.0 }) if (required - 5.0).abs() < 1e-12
+        ));
+    }
+
+    #[test]
+    fn integral_surfaces_and_trackers() {
+        let p = plant();
+        assert!(matches!(
+            IntegralSurfaceDesign::new(&p, mat(&[&[1.0]]).as_ref(), None),
+            Err(ControlError::Design(DesignError::DimensionMismatch {
+                what: "K",
+                ..
+            }))
+        ));
+        let k = mat(&[&[1.0, 1.0]]);
+        assert!(matches!(
+            IntegralSurfaceDesign::new(&p, k.as_ref(), Some(mat(&[&[1.0]]).as_ref())),
+            Err(ControlError::Design(DesignError::DimensionMismatch {
+                what: "G",
+                ..
+            }))
+        ));
+        assert!(matches!(
+            IntegralSurfaceDesign::new(&p, k.as_ref(), Some(mat(&[&[1.0, 0.0]]).as_ref())),
+            Err(ControlError::SingularSurfaceInput { what: "G B", .. })
+        ));
+        let surface = IntegralSurfaceDesign::new(&p, k.as_ref(), None).unwrap();
+        assert!(matches!(
+            surface.surface::<1, 2>(-1.0),
+            Err(ControlError::InvalidParameter {
+                name: "sample_period",
+                ..
+            })
+        ));
+        let other =
+            StateSpace::from_pair(mat(&[&[0.0, 1.0], &[0.0, -2.0]]), mat(&[&[0.0], &[2.0]]))
+                .unwrap();
+        assert!(matches!(
+            design_integral_regulator(&other, &surface, &options()),
+            Err(ControlError::PlantMismatch {
+                what: "integral surface"
+            })
+        ));
+        let matched =
+            StateSpace::from_pair(mat(&[&[0.0, 1.0], &[-4.0, -4.0]]), mat(&[&[0.0], &[4.0]]))
+                .unwrap();
+        let unmatched =
+            StateSpace::from_pair(mat(&[&[-1.0, 1.0], &[-4.0, -4.0]]), mat(&[&[0.0], &[4.0]]))
+                .unwrap();
+        let small = StateSpace::from_pair(mat(&[&[-1.0]]), mat(&[&[1.0]])).unwrap();
+        assert!(reference_feedforward(&p, &matched).is_ok());
+        assert!(matches!(
+            reference_feedforward(&p, &small),
+            Err(ControlError::Design(DesignError::DimensionMismatch {
+                what: "A_r",
+                ..
+            }))
+        ));
+        assert!(matches!(
+            reference_feedforward(&p, &unmatched),
+            Err(ControlError::UnmatchedReference { .. })
+        ));
+        let c = SwitchingMatrix::from_real_poles(&p, &[-1.0]).unwrap();
+        assert!(matches!(
+            design_tracker(&p, &unmatched, &c, &options()),
+            Err(ControlError::UnmatchedReference { .. })
+        ));
+        assert!(matches!(
+            design_integral_tracker(&p, &unmatched, &surface, &options()),
+            Err(ControlError::UnmatchedReference { .. })
+        ));
+        assert!(matches!(
+            design_integral_tracker(&other, &matched, &surface, &options()),
+            Err(ControlError::PlantMismatch { .. })
+        ));
+        let tracker = design_tracker(&p, &matched, &c, &options()).unwrap();
+        assert!(matches!(
+            tracker.controller::<2, 1, 2>(),
+            Err(ControlError::Design(DesignError::DimensionMismatch {
+                what: "F_r",
+                ..
+            }))
+        ));
+    }
+}
