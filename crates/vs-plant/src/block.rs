@@ -7,7 +7,16 @@
 //!   [`StateSpace`].
 //! - [`ScalarElement`]: a scalar nonlinear element sampled at the integration rate; elements
 //!   with memory expose their state through [`ElementState`] so it can be reset, copied and
-//!   inspected.
+//!   inspected; [`ScalarElement::then`] chains two of them ([`Chain`]).
+//! - [`ElementBank`]: `K` element channels stepped together, from [`Passthrough`], a single
+//!   element, an array or a tuple of elements ([`bank`]).
+//! - [`FnBlock`]: a [`ContinuousBlock`] from a pair of closures ([`fn_block`]).
+
+pub mod bank;
+pub mod fn_block;
+
+pub use bank::{Chain, ElementBank, Passthrough};
+pub use fn_block::{FnBlock, StateOutputMap};
 
 use nalgebra::{SMatrix, SVector};
 use vs_design::StateSpace;
@@ -119,6 +128,23 @@ pub trait ScalarElement {
     fn current_output(&self) -> f64;
     /// Returns the element to its initial state.
     fn reset(&mut self);
+
+    /// This element followed by `next` on the same channel: `next(self(v))`.
+    ///
+    /// ```
+    /// use vs_plant::block::ScalarElement;
+    /// use vs_plant::nonlinear::{Backlash, Saturation};
+    /// // Saturation at ±1, then a backlash of half-width 0.1.
+    /// let mut actuator = Saturation::new(-1.0, 1.0)?.then(Backlash::new(0.1, 1.0, 0.0, 0.0)?);
+    /// assert_eq!(actuator.step(5.0), 0.9);
+    /// # Ok::<(), vs_plant::PlantError>(())
+    /// ```
+    fn then<B: ScalarElement>(self, next: B) -> Chain<Self, B>
+    where
+        Self: Sized,
+    {
+        Chain::new(self, next)
+    }
 }
 
 /// Explicit access to the memory of an element, so it can be copied, inspected and restored.

@@ -12,3 +12,6 @@ pub mod models;
 pub mod nonlinear;
 
 pub use error::PlantError;
+/// The nalgebra this crate's run-time interface is written in, so that users need not pin
+/// a matching version themselves.
+pub use nalgebra;

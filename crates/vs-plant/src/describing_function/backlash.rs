@@ -30,31 +30,67 @@ use num_complex::Complex64;
 use crate::PlantError;
 use crate::error::{non_negative, positive};
 
-/// The describing function `N(M)` of backlash with half-width `D = half_width ≥ 0` and
-/// slope `m = slope > 0` at amplitude `M = amplitude > 0`.
+/// A backlash of half-width D and slope m driven by `M sin θ`: the arguments of its
+/// describing function, by name, so that D and M cannot be exchanged unnoticed (both are
+/// lengths of the same unit and either order gives a plausible number).
 ///
 /// ```
-/// use vs_plant::describing_function::backlash_describing_function;
-/// let n = backlash_describing_function(0.5, 1.0, 1.0)?; // D/M = 1/2
+/// use vs_plant::describing_function::BacklashSine;
+/// let n = BacklashSine { half_width: 0.5, slope: 1.0, amplitude: 1.0 }.describing_function()?;
+/// // D/M = 1/2.
 /// assert!((n.re - 0.5).abs() < 1e-15 && (n.im + 1.0 / std::f64::consts::PI).abs() < 1e-15);
 /// # Ok::<(), vs_plant::PlantError>(())
 /// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BacklashSine {
+    /// The half-width D ≥ 0 of the play (the dead band is 2D wide).
+    pub half_width: f64,
+    /// The slope m > 0.
+    pub slope: f64,
+    /// The amplitude M > 0 of the sinusoidal input.
+    pub amplitude: f64,
+}
+
+impl BacklashSine {
+    /// The describing function `N(M)` (module documentation): 0 for `M ≤ D`, m for D = 0.
+    ///
+    /// # Errors
+    /// [`PlantError::InvalidParameter`] named `D` for a negative or non-finite half-width,
+    /// `m` or `M` for a non-positive or non-finite slope or amplitude.
+    pub fn describing_function(&self) -> Result<Complex64, PlantError> {
+        let d = non_negative("D", self.half_width)?;
+        let m = positive("m", self.slope)?;
+        let amplitude = positive("M", self.amplitude)?;
+        if amplitude <= d {
+            return Ok(Complex64::new(0.0, 0.0));
+        }
+        Ok(m * normalised(d / amplitude))
+    }
+}
+
+/// The describing function `N(M)` of backlash with half-width `D = half_width ≥ 0` and
+/// slope `m = slope > 0` at amplitude `M = amplitude > 0`.
+///
+/// Replaced by [`BacklashSine::describing_function`]: three positional floats of which two
+/// (D and M) are easily exchanged.
 ///
 /// # Errors
-/// [`PlantError::InvalidParameter`] for a negative or non-finite half-width, a non-positive
-/// or non-finite slope or amplitude.
+/// As [`BacklashSine::describing_function`].
+#[deprecated(
+    since = "0.1.0",
+    note = "use `BacklashSine { half_width, slope, amplitude }.describing_function()`"
+)]
 pub fn backlash_describing_function(
     half_width: f64,
     slope: f64,
     amplitude: f64,
 ) -> Result<Complex64, PlantError> {
-    let d = non_negative("D", half_width)?;
-    let m = positive("m", slope)?;
-    let amplitude = positive("M", amplitude)?;
-    if amplitude <= d {
-        return Ok(Complex64::new(0.0, 0.0));
+    BacklashSine {
+        half_width,
+        slope,
+        amplitude,
     }
-    Ok(m * normalised(d / amplitude))
+    .describing_function()
 }
 
 /// `N/m` as a function of `r = D/M ∈ [0, 1]`.
@@ -78,33 +114,48 @@ pub(crate) fn normalised(r: f64) -> Complex64 {
 mod tests {
     use super::*;
 
+    fn df(half_width: f64, slope: f64, amplitude: f64) -> Result<Complex64, PlantError> {
+        BacklashSine {
+            half_width,
+            slope,
+            amplitude,
+        }
+        .describing_function()
+    }
+
+    #[test]
+    #[allow(deprecated)]
+    fn the_deprecated_function_gives_the_same_numbers() {
+        for (d, m, amplitude) in [(0.3, 2.0, 1.0), (1.0, 1.0, 0.5), (0.0, 1.5, 2.0)] {
+            assert_eq!(
+                backlash_describing_function(d, m, amplitude),
+                df(d, m, amplitude)
+            );
+        }
+        assert_eq!(
+            backlash_describing_function(-1.0, 1.0, 1.0),
+            df(-1.0, 1.0, 1.0)
+        );
+    }
+
     #[test]
     fn limits_and_errors() {
-        assert_eq!(
-            backlash_describing_function(0.0, 2.0, 1.0).unwrap(),
-            Complex64::new(2.0, 0.0)
-        );
-        assert_eq!(
-            backlash_describing_function(1.0, 2.0, 1.0).unwrap(),
-            Complex64::new(0.0, 0.0)
-        );
-        assert_eq!(
-            backlash_describing_function(1.0, 2.0, 0.5).unwrap(),
-            Complex64::new(0.0, 0.0)
-        );
+        assert_eq!(df(0.0, 2.0, 1.0).unwrap(), Complex64::new(2.0, 0.0));
+        assert_eq!(df(1.0, 2.0, 1.0).unwrap(), Complex64::new(0.0, 0.0));
+        assert_eq!(df(1.0, 2.0, 0.5).unwrap(), Complex64::new(0.0, 0.0));
         // Just above D the gain is small and lagging, and tends continuously to 0.
-        let n = backlash_describing_function(1.0, 1.0, 1.0 + 1e-9).unwrap();
+        let n = df(1.0, 1.0, 1.0 + 1e-9).unwrap();
         assert!(n.norm() < 1e-8 && n.im < 0.0 && n.re > 0.0);
         assert!(matches!(
-            backlash_describing_function(-1.0, 1.0, 1.0),
+            df(-1.0, 1.0, 1.0),
             Err(PlantError::InvalidParameter { name: "D", .. })
         ));
         assert!(matches!(
-            backlash_describing_function(1.0, 0.0, 1.0),
+            df(1.0, 0.0, 1.0),
             Err(PlantError::InvalidParameter { name: "m", .. })
         ));
         assert!(matches!(
-            backlash_describing_function(1.0, 1.0, f64::NAN),
+            df(1.0, 1.0, f64::NAN),
             Err(PlantError::InvalidParameter { name: "M", .. })
         ));
     }

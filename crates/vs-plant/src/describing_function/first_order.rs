@@ -15,7 +15,7 @@
 
 use num_complex::Complex64;
 
-use super::backlash::normalised;
+use super::backlash::{BacklashSine, normalised};
 use crate::PlantError;
 use crate::error::{non_negative, positive};
 
@@ -90,26 +90,49 @@ pub fn first_order_fit(n: Complex64, omega: f64) -> Result<FirstOrderFit, PlantE
     })
 }
 
+impl BacklashSine {
+    /// The first-order fit `K/(Ts + 1)` of this backlash's describing function at
+    /// frequency ω.
+    ///
+    /// # Errors
+    /// [`PlantError::AmplitudeOutOfRange`] for `M ≤ D` (N = 0 has no fit); the errors of
+    /// [`BacklashSine::describing_function`] and [`first_order_fit`].
+    pub fn first_order_fit(&self, omega: f64) -> Result<FirstOrderFit, PlantError> {
+        let n = self.describing_function()?;
+        if self.amplitude <= self.half_width {
+            return Err(PlantError::AmplitudeOutOfRange {
+                amplitude: self.amplitude,
+                minimum: self.half_width,
+            });
+        }
+        first_order_fit(n, omega)
+    }
+}
+
 /// The first-order fit of the backlash describing function (half-width D, slope m) at
 /// amplitude M and frequency ω.
 ///
+/// Replaced by [`BacklashSine::first_order_fit`]: four positional floats, of which D and M
+/// (and M and ω) are easily exchanged.
+///
 /// # Errors
-/// [`PlantError::AmplitudeOutOfRange`] for `M ≤ D` (N = 0 has no fit); the errors of
-/// [`super::backlash_describing_function`] and [`first_order_fit`].
+/// As [`BacklashSine::first_order_fit`].
+#[deprecated(
+    since = "0.1.0",
+    note = "use `BacklashSine { half_width, slope, amplitude }.first_order_fit(omega)`"
+)]
 pub fn backlash_first_order_fit(
     half_width: f64,
     slope: f64,
     amplitude: f64,
     omega: f64,
 ) -> Result<FirstOrderFit, PlantError> {
-    let n = super::backlash_describing_function(half_width, slope, amplitude)?;
-    if amplitude <= half_width {
-        return Err(PlantError::AmplitudeOutOfRange {
-            amplitude,
-            minimum: half_width,
-        });
+    BacklashSine {
+        half_width,
+        slope,
+        amplitude,
     }
-    first_order_fit(n, omega)
+    .first_order_fit(omega)
 }
 
 /// The ratio D/M and frequency ω at which the backlash describing function of slope m has
@@ -198,7 +221,12 @@ mod tests {
             Err(PlantError::InvalidParameter { name: "m", .. })
         ));
         assert!(matches!(
-            backlash_first_order_fit(1.0, 1.0, 0.5, 1.0),
+            BacklashSine {
+                half_width: 1.0,
+                slope: 1.0,
+                amplitude: 0.5
+            }
+            .first_order_fit(1.0),
             Err(PlantError::AmplitudeOutOfRange { minimum: 1.0, .. })
         ));
     }

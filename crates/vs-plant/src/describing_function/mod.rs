@@ -13,9 +13,12 @@ pub mod backlash;
 pub mod first_order;
 pub mod numerical;
 
+pub use backlash::BacklashSine;
+#[allow(deprecated)]
 pub use backlash::backlash_describing_function;
+#[allow(deprecated)]
+pub use first_order::backlash_first_order_fit;
 pub use first_order::{
-    BacklashOperatingPoint, FirstOrderFit, backlash_first_order_fit, backlash_operating_point,
-    first_order_fit,
+    BacklashOperatingPoint, FirstOrderFit, backlash_operating_point, first_order_fit,
 };
 pub use numerical::{FourierConfig, describing_function};

@@ -7,8 +7,7 @@ use core::f64::consts::PI;
 use num_complex::Complex64;
 use vs_plant::PlantError;
 use vs_plant::describing_function::{
-    FirstOrderFit, FourierConfig, backlash_describing_function, backlash_first_order_fit,
-    backlash_operating_point, describing_function,
+    BacklashSine, FirstOrderFit, FourierConfig, backlash_operating_point, describing_function,
 };
 use vs_plant::nonlinear::{
     Backlash, DeadZone, Hysteresis, HysteresisCoefficients, HysteresisParams, Saturation,
@@ -51,7 +50,13 @@ fn backlash_closed_form_matches_the_simulated_play_operator() {
     let mut worst = (0.0, 0.0);
     for ratio in RATIOS {
         let amplitude = ratio * d;
-        let exact = backlash_describing_function(d, m, amplitude).unwrap();
+        let exact = BacklashSine {
+            half_width: d,
+            slope: m,
+            amplitude: amplitude,
+        }
+        .describing_function()
+        .unwrap();
         let mut play = Backlash::new(d, m, 0.0, 0.0).unwrap();
         let numerical = describing_function(&mut play, amplitude, config()).unwrap();
         // Output ≤ m (M − D), slope m, two kinks per period (where the flanks engage; the
@@ -106,7 +111,13 @@ fn hysteresis_backlash_case_matches_the_closed_form() {
         let amplitude = ratio * d;
         let mut h = Hysteresis::new(params, 0.0, 0.0).unwrap();
         let numerical = describing_function(&mut h, amplitude, config()).unwrap();
-        let exact = backlash_describing_function(d, m, amplitude).unwrap();
+        let exact = BacklashSine {
+            half_width: d,
+            slope: m,
+            amplitude: amplitude,
+        }
+        .describing_function()
+        .unwrap();
         let bound = trapezoid_bound(m * amplitude, m, amplitude, 2.0);
         assert!((exact - numerical).norm() <= bound);
     }
@@ -187,8 +198,20 @@ fn first_order_fit_round_trips() {
     let m = 1.3;
     for ratio in [0.02, 0.1, 0.3, 0.5, 0.7, 0.9, 0.98] {
         for omega in [0.5, 10.0, 377.0] {
-            let fit = backlash_first_order_fit(ratio, m, 1.0, omega).unwrap();
-            let n = backlash_describing_function(ratio, m, 1.0).unwrap();
+            let fit = BacklashSine {
+                half_width: ratio,
+                slope: m,
+                amplitude: 1.0,
+            }
+            .first_order_fit(omega)
+            .unwrap();
+            let n = BacklashSine {
+                half_width: ratio,
+                slope: m,
+                amplitude: 1.0,
+            }
+            .describing_function()
+            .unwrap();
             // Magnitude K/√(1 + ω²T²) and phase −atan(ωT) reproduce N.
             let magnitude = fit.gain / (1.0 + (omega * fit.time_constant).powi(2)).sqrt();
             let phase = -(omega * fit.time_constant).atan();
@@ -220,7 +243,13 @@ fn first_order_fit_is_monotone_in_the_ratio() {
     };
     for i in 1..20_000 {
         let r = f64::from(i) / 20_000.0;
-        let fit = backlash_first_order_fit(r, 1.0, 1.0, 1.0).unwrap();
+        let fit = BacklashSine {
+            half_width: r,
+            slope: 1.0,
+            amplitude: 1.0,
+        }
+        .first_order_fit(1.0)
+        .unwrap();
         assert!(fit.gain < previous.gain, "K not decreasing at r = {r}");
         assert!(
             fit.time_constant > previous.time_constant,
@@ -238,7 +267,13 @@ fn paper_a_first_order_values() {
         time_constant: 0.085,
     };
     let point = backlash_operating_point(fit, 1.0).unwrap();
-    let back = backlash_first_order_fit(point.ratio, 1.0, 1.0, point.omega).unwrap();
+    let back = BacklashSine {
+        half_width: point.ratio,
+        slope: 1.0,
+        amplitude: 1.0,
+    }
+    .first_order_fit(point.omega)
+    .unwrap();
     assert!((back.gain - fit.gain).abs() < 1e-12);
     assert!((back.time_constant - fit.time_constant).abs() < 1e-12);
     println!(
@@ -248,7 +283,12 @@ fn paper_a_first_order_values() {
         point.omega * fit.time_constant
     );
     assert!(matches!(
-        backlash_first_order_fit(1.0, 1.0, 1.0, 1.0),
+        BacklashSine {
+            half_width: 1.0,
+            slope: 1.0,
+            amplitude: 1.0
+        }
+        .first_order_fit(1.0),
         Err(PlantError::AmplitudeOutOfRange { .. })
     ));
 }
@@ -272,7 +312,13 @@ fn backlash_closed_form_matches_fourier_on_random_cases() {
             // M/D from 1.001 to 1000, log-uniform.
             let ratio = 1.001 * 10f64.powf(log_ratio);
             let amplitude = ratio * d;
-            let exact = backlash_describing_function(d, m, amplitude).unwrap();
+            let exact = BacklashSine {
+                half_width: d,
+                slope: m,
+                amplitude: amplitude,
+            }
+            .describing_function()
+            .unwrap();
             let mut play = Backlash::new(d, m, 0.0, 0.0).unwrap();
             let numerical = describing_function(&mut play, amplitude, config()).unwrap();
             let bound = trapezoid_bound(m * amplitude, m, amplitude, 2.0);
@@ -295,7 +341,13 @@ fn backlash_closed_form_matches_fourier_on_random_cases() {
 #[test]
 fn backlash_gain_is_accurate_for_a_small_gap() {
     for r in [1e-16, 3e-16, 1e-14, 3e-13, 1e-12, 1e-10, 1e-8, 1e-6] {
-        let n = backlash_describing_function(r, 1.0, 1.0).unwrap();
+        let n = BacklashSine {
+            half_width: r,
+            slope: 1.0,
+            amplitude: 1.0,
+        }
+        .describing_function()
+        .unwrap();
         let reference = 1.0 - 16.0 / (3.0 * PI) * r.powf(1.5);
         let tail = r.powf(2.5) * 10.0;
         assert!(n.re <= 1.0, "Re N = {} above m at r = {r}", n.re);

@@ -6,7 +6,7 @@ use nalgebra::SMatrix;
 use vs_design::{Complex64, DesignError};
 use vs_plant::PlantError;
 use vs_plant::block::{ElementState, ScalarElement};
-use vs_plant::describing_function::{backlash_first_order_fit, first_order_fit};
+use vs_plant::describing_function::{BacklashSine, first_order_fit};
 use vs_plant::models::PaperAForm;
 use vs_plant::nonlinear::{
     Backlash, DeadZone, Deviation, Hysteresis, HysteresisCoefficients, HysteresisParams,
@@ -54,10 +54,50 @@ fn first_order_fits() {
             if (value - std::f64::consts::FRAC_PI_4).abs() < 1e-15
     ));
     // The describing function's own checks come first.
-    assert_eq!(name_of(backlash_first_order_fit(-1.0, 1.0, 2.0, 1.0)), "D");
-    assert_eq!(name_of(backlash_first_order_fit(1.0, 0.0, 2.0, 1.0)), "m");
-    assert_eq!(name_of(backlash_first_order_fit(1.0, 1.0, -2.0, 1.0)), "M");
-    assert_eq!(name_of(backlash_first_order_fit(1.0, 1.0, 2.0, 0.0)), "ω");
+    assert_eq!(
+        name_of(
+            BacklashSine {
+                half_width: -1.0,
+                slope: 1.0,
+                amplitude: 2.0
+            }
+            .first_order_fit(1.0)
+        ),
+        "D"
+    );
+    assert_eq!(
+        name_of(
+            BacklashSine {
+                half_width: 1.0,
+                slope: 0.0,
+                amplitude: 2.0
+            }
+            .first_order_fit(1.0)
+        ),
+        "m"
+    );
+    assert_eq!(
+        name_of(
+            BacklashSine {
+                half_width: 1.0,
+                slope: 1.0,
+                amplitude: -2.0
+            }
+            .first_order_fit(1.0)
+        ),
+        "M"
+    );
+    assert_eq!(
+        name_of(
+            BacklashSine {
+                half_width: 1.0,
+                slope: 1.0,
+                amplitude: 2.0
+            }
+            .first_order_fit(0.0)
+        ),
+        "ω"
+    );
 }
 
 #[test]

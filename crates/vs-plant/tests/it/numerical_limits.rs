@@ -14,7 +14,7 @@ use core::f64::consts::PI;
 
 use vs_plant::PlantError;
 use vs_plant::block::ScalarElement;
-use vs_plant::describing_function::{backlash_describing_function, describing_function};
+use vs_plant::describing_function::{BacklashSine, describing_function};
 use vs_plant::nonlinear::{Backlash, HysteresisParams};
 
 use crate::describing_function::{config, trapezoid_bound};
@@ -34,7 +34,14 @@ fn tiny_widths_follow_the_small_gap_expansion() {
     let m = 2.0;
     for k in [15, 12, 9, 6, 4, 3, 2, 1] {
         let r = 10f64.powi(-k);
-        let n = backlash_describing_function(r, m, 1.0).unwrap() / m;
+        let n = BacklashSine {
+            half_width: r,
+            slope: m,
+            amplitude: 1.0,
+        }
+        .describing_function()
+        .unwrap()
+            / m;
         // Quadrature: −(4/π) r (1 − r), to rounding.
         let q = -4.0 / PI * r * (1.0 - r);
         assert!(
@@ -68,7 +75,13 @@ fn widths_near_the_amplitude_follow_the_closing_gap_expansion() {
     // M = 1, D = 1 − t with t = 2^{−k}: D and 1 − D are exact.
     for k in [4, 10, 20, 30, 40] {
         let t = 2f64.powi(-k);
-        let n = backlash_describing_function(1.0 - t, 1.0, 1.0).unwrap();
+        let n = BacklashSine {
+            half_width: 1.0 - t,
+            slope: 1.0,
+            amplitude: 1.0,
+        }
+        .describing_function()
+        .unwrap();
         let q = -4.0 / PI * (1.0 - t) * t;
         assert!(
             (n.im - q).abs() <= 4.0 * f64::EPSILON * q.abs(),
@@ -85,7 +98,13 @@ fn widths_near_the_amplitude_follow_the_closing_gap_expansion() {
     // At and beyond D = M the output never leaves its initial level: N = 0 exactly.
     for ratio in [1.0, 1.0 + 1e-12, 10.0, 1e3, 1e6] {
         assert_eq!(
-            backlash_describing_function(ratio, 1.0, 1.0).unwrap(),
+            BacklashSine {
+                half_width: ratio,
+                slope: 1.0,
+                amplitude: 1.0
+            }
+            .describing_function()
+            .unwrap(),
             num_complex::Complex64::new(0.0, 0.0),
             "D/M = {ratio}"
         );
@@ -100,7 +119,13 @@ fn extreme_widths_match_the_fourier_integral_where_it_resolves_them() {
     let (m, amplitude) = (1.5, 2.0);
     for r in [1e-5, 1e-4, 1e-3, 1.0 - 1e-3, 1.0 - 1e-4, 1.0 - 1e-5] {
         let d = r * amplitude;
-        let exact = backlash_describing_function(d, m, amplitude).unwrap();
+        let exact = BacklashSine {
+            half_width: d,
+            slope: m,
+            amplitude: amplitude,
+        }
+        .describing_function()
+        .unwrap();
         let mut play = Backlash::new(d, m, 0.0, 0.0).unwrap();
         let numerical = describing_function(&mut play, amplitude, config()).unwrap();
         let bound = trapezoid_bound(m * amplitude, m, amplitude, 2.0);
@@ -178,7 +203,12 @@ fn bad_widths_are_refused_by_every_constructor() {
         );
         assert!(
             matches!(
-                backlash_describing_function(width, 1.0, 1.0),
+                BacklashSine {
+                    half_width: width,
+                    slope: 1.0,
+                    amplitude: 1.0
+                }
+                .describing_function(),
                 Err(PlantError::InvalidParameter { name: "D", .. })
             ),
             "describing function, D = {width}"
@@ -194,7 +224,17 @@ fn bad_widths_are_refused_by_every_constructor() {
     // Zero: the play operator and its describing function accept it (the identity, N = m);
     // the hysteresis model cannot represent it (it needs c_l < c_r) and refuses it.
     assert!(Backlash::new(0.0, 1.0, 0.0, 0.0).is_ok());
-    assert_eq!(backlash_describing_function(0.0, 2.0, 1.0).unwrap().re, 2.0);
+    assert_eq!(
+        BacklashSine {
+            half_width: 0.0,
+            slope: 2.0,
+            amplitude: 1.0
+        }
+        .describing_function()
+        .unwrap()
+        .re,
+        2.0
+    );
     assert!(matches!(
         HysteresisParams::backlash(1.0, 0.0),
         Err(PlantError::InvalidParameter { name: "D", .. })
