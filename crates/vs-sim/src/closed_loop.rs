@@ -22,6 +22,16 @@
 //! steps run without a trace through [`ClosedLoop::start`], [`ClosedLoop::step`] and
 //! [`ClosedLoop::run_without_trace`], for benchmarks and campaigns that need only final
 //! states.
+//!
+//! [`ClosedLoop::builder`] assembles a loop with defaults for the parts a regulator does not
+//! need ([`ClosedLoopBuilder`]); [`ClosedLoop::run_result`] returns the run as typed arrays
+//! ([`RunResult`]) beside the trace.
+
+mod builder;
+mod run_result;
+
+pub use builder::{ClosedLoopBuilder, NoReferenceModel};
+pub use run_result::{Channels, Diagnostics, RunOptions, RunResult};
 
 use nalgebra::SVector;
 use vs_control::{Controller, LoopMeasurement};

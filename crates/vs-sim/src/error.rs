@@ -87,10 +87,25 @@ pub enum SimError {
         found: usize,
     },
     /// A trace column asked for by name does not exist.
-    #[error("no trace column named {name:?}")]
+    #[error("no trace column named {name:?}; the columns are {}", available.join(", "))]
     UnknownColumn {
         /// The name asked for.
         name: String,
+        /// The names of the columns that exist, in order.
+        available: Vec<String>,
+    },
+    /// An entry of a sampled table ([`Signal::table`](crate::signals::Signal::table)) is
+    /// non-finite, or a time is not after the previous one.
+    #[error("table {column} {index} = {value} is invalid: it must be {requirement}")]
+    InvalidTableEntry {
+        /// `"time"` or `"value"`.
+        column: &'static str,
+        /// The entry's index (0-based).
+        index: usize,
+        /// The entry given.
+        value: f64,
+        /// What it must satisfy.
+        requirement: &'static str,
     },
     /// Writing a trace failed.
     #[error("writing the trace failed: {message}")]

@@ -3,16 +3,61 @@
 //! ±0.2 p.u. steps) and for load disturbances entering the plant through a direction vector
 //! (paper A's `D F` with `D = e1`, a load torque on a truth model).
 //!
+//! Besides these shapes, a signal can be a sampled table (held or linearly interpolated,
+//! [`Signal::table`]) or any closure of time ([`Signal::from_fn`]).
+//!
 //! Every constructor validates its parameters; evaluation allocates nothing.
+
+use core::fmt;
+use std::sync::Arc;
 
 use nalgebra::SVector;
 
 use crate::SimError;
 
 /// A scalar signal `s(t)`.
+///
+/// Signals are cheap to clone (a table or a closure is shared behind an [`Arc`]) and can be
+/// sent between threads (Monte Carlo campaigns). Two signals are equal when they have the
+/// same shape and parameters; a closure signal equals only its own clones.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Signal {
     shape: Shape,
+}
+
+/// How a [`Signal::table`] fills the time between its samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Interpolation {
+    /// Zero-order hold: the value of the latest sample at or before t.
+    ZeroOrderHold,
+    /// The straight line between the two samples around t.
+    Linear,
+}
+
+/// A closure of time, shared so that [`Signal`] stays `Clone`, `Send` and `Sync`.
+#[derive(Clone)]
+struct SignalFn(Arc<dyn Fn(f64) -> f64 + Send + Sync>);
+
+impl fmt::Debug for SignalFn {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("SignalFn(..)")
+    }
+}
+
+impl PartialEq for SignalFn {
+    /// The same closure, not one that gives the same values: functions cannot be compared.
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+/// Validated samples `(t_i, v_i)`: at least one, finite, times strictly increasing.
+#[derive(Debug, Clone, PartialEq)]
+struct Table {
+    times: Arc<[f64]>,
+    values: Arc<[f64]>,
+    interpolation: Interpolation,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -45,6 +90,8 @@ enum Shape {
         low: f64,
         high: f64,
     },
+    Table(Table),
+    Function(SignalFn),
 }
 
 fn finite(name: &'static str, value: f64) -> Result<f64, SimError> {
@@ -181,8 +228,97 @@ impl Signal {
         })
     }
 
+    /// A sampled table: `values[i]` at `times[i]`, filled between samples as
+    /// `interpolation` says, and held at the first value before the first time and at the
+    /// last value after the last time. The times must be finite and strictly increasing,
+    /// the values finite. Evaluation is a binary search (`O(log n)`), allocation-free.
+    ///
+    /// ```
+    /// use vs_sim::signals::{Interpolation, Signal};
+    /// let s = Signal::table(&[0.0, 1.0, 3.0], &[0.0, 2.0, -2.0], Interpolation::Linear)?;
+    /// assert_eq!([s.value(-1.0), s.value(0.5), s.value(2.0), s.value(9.0)], [0.0, 1.0, 0.0, -2.0]);
+    /// # Ok::<(), vs_sim::SimError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`SimError::LengthMismatch`] when `times` and `values` differ in length;
+    /// [`SimError::InvalidCount`] for an empty table; [`SimError::InvalidTableEntry`] for a
+    /// non-finite time or value, or a time not after the previous one, with its index.
+    pub fn table(
+        times: &[f64],
+        values: &[f64],
+        interpolation: Interpolation,
+    ) -> Result<Self, SimError> {
+        if times.len() != values.len() {
+            return Err(SimError::LengthMismatch {
+                what: "table values (one per time)",
+                expected: times.len(),
+                found: values.len(),
+            });
+        }
+        if times.is_empty() {
+            return Err(SimError::InvalidCount {
+                name: "table samples",
+                value: 0,
+                requirement: "at least 1",
+            });
+        }
+        let mut previous = f64::NEG_INFINITY;
+        for (index, (&time, &value)) in times.iter().zip(values).enumerate() {
+            if !time.is_finite() {
+                return Err(SimError::InvalidTableEntry {
+                    column: "time",
+                    index,
+                    value: time,
+                    requirement: "finite",
+                });
+            }
+            if time <= previous {
+                return Err(SimError::InvalidTableEntry {
+                    column: "time",
+                    index,
+                    value: time,
+                    requirement: "strictly after the previous time",
+                });
+            }
+            if !value.is_finite() {
+                return Err(SimError::InvalidTableEntry {
+                    column: "value",
+                    index,
+                    value,
+                    requirement: "finite",
+                });
+            }
+            previous = time;
+        }
+        Ok(Self {
+            shape: Shape::Table(Table {
+                times: times.into(),
+                values: values.into(),
+                interpolation,
+            }),
+        })
+    }
+
+    /// The signal `f(t)` for any closure of time (a chirp, a recorded profile with its own
+    /// interpolation). The closure is called once per grid step and must not allocate; it
+    /// should return finite values (a non-finite reference or disturbance shows up as a
+    /// non-finite state of the block it drives).
+    ///
+    /// ```
+    /// use vs_sim::signals::Signal;
+    /// let chirp = Signal::from_fn(|t| (t * t).sin());
+    /// assert_eq!(chirp.value(2.0), 4f64.sin());
+    /// ```
+    pub fn from_fn(f: impl Fn(f64) -> f64 + Send + Sync + 'static) -> Self {
+        Self {
+            shape: Shape::Function(SignalFn(Arc::new(f))),
+        }
+    }
+
     /// Whether the signal is zero at every time: a zero constant, steps between zero
-    /// levels, a ramp of zero slope, a sine of zero amplitude, pulses between zero levels.
+    /// levels, a ramp of zero slope, a sine of zero amplitude, pulses between zero levels, a
+    /// table of zero values. A closure is never known to be zero.
     pub fn is_identically_zero(&self) -> bool {
         match &self.shape {
             Shape::Constant(level) => *level == 0.0,
@@ -193,6 +329,8 @@ impl Signal {
             Shape::Ramp { slope, .. } => *slope == 0.0,
             Shape::Sine { amplitude, .. } => *amplitude == 0.0,
             Shape::Pulses { low, high, .. } => *low == 0.0 && *high == 0.0,
+            Shape::Table(table) => table.values.iter().all(|&value| value == 0.0),
+            Shape::Function(_) => false,
         }
     }
 
@@ -242,8 +380,37 @@ impl Signal {
                 low,
                 high,
             } => pulse_value(t, *start, *period, *width, *low, *high),
+            Shape::Table(table) => table_value(table, t),
+            Shape::Function(f) => call_value(f, t),
         }
     }
+}
+
+/// The table's value at t, out of line for the reason given at [`pulse_value`].
+#[inline(never)]
+fn table_value(table: &Table, t: f64) -> f64 {
+    let times: &[f64] = table.times.as_ref();
+    let values: &[f64] = table.values.as_ref();
+    // The number of samples at or before t: sample `after − 1` is the latest of them.
+    let after = times.partition_point(|&time| time <= t);
+    let Some(before) = after.checked_sub(1) else {
+        // Before the first sample: its value (the table has at least one).
+        return values.first().copied().unwrap_or(0.0);
+    };
+    let (Some(&t0), Some(&v0)) = (times.get(before), values.get(before)) else {
+        return 0.0;
+    };
+    match (table.interpolation, times.get(after), values.get(after)) {
+        (Interpolation::Linear, Some(&t1), Some(&v1)) => v0 + (v1 - v0) * ((t - t0) / (t1 - t0)),
+        // Held, or after the last sample.
+        _ => v0,
+    }
+}
+
+/// A closure signal's value, out of line like [`pulse_value`].
+#[inline(never)]
+fn call_value(f: &SignalFn, t: f64) -> f64 {
+    (f.0)(t)
 }
 
 /// The pulse train's value, out of line: its floating-point remainder must not be inlined
@@ -360,6 +527,63 @@ mod tests {
                 .unwrap()
                 .is_identically_zero()
         );
+    }
+
+    #[test]
+    fn tables_hold_or_interpolate_and_closures_are_called() {
+        let times = [0.0, 1.0, 2.0];
+        let values = [1.0, 3.0, 0.0];
+        let held = Signal::table(&times, &values, Interpolation::ZeroOrderHold).unwrap();
+        assert_eq!(
+            [-1.0, 0.0, 0.5, 1.0, 1.999, 2.0, 7.0].map(|t| held.value(t)),
+            [1.0, 1.0, 1.0, 3.0, 3.0, 0.0, 0.0]
+        );
+        let line = Signal::table(&times, &values, Interpolation::Linear).unwrap();
+        assert_eq!(
+            [-1.0, 0.0, 0.5, 1.0, 1.5, 2.0, 7.0].map(|t| line.value(t)),
+            [1.0, 1.0, 2.0, 3.0, 1.5, 0.0, 0.0]
+        );
+        let single = Signal::table(&[4.0], &[2.5], Interpolation::Linear).unwrap();
+        assert_eq!([single.value(0.0), single.value(9.0)], [2.5, 2.5]);
+        assert!(
+            Signal::table(&[0.0, 1.0], &[0.0, 0.0], Interpolation::Linear)
+                .unwrap()
+                .is_identically_zero()
+        );
+        assert!(!line.is_identically_zero());
+        let f = Signal::from_fn(|t| 2.0 * t);
+        assert_eq!(f.value(1.5), 3.0);
+        assert_eq!(f.clone(), f);
+        assert_ne!(Signal::from_fn(|t| 2.0 * t), f);
+        assert!(!Signal::from_fn(|_| 0.0).is_identically_zero());
+        assert_eq!(format!("{f:?}"), "Signal { shape: Function(SignalFn(..)) }");
+    }
+
+    #[test]
+    fn rejects_bad_tables() {
+        assert!(matches!(
+            Signal::table(&[0.0, 1.0], &[1.0], Interpolation::Linear),
+            Err(SimError::LengthMismatch {
+                expected: 2,
+                found: 1,
+                ..
+            })
+        ));
+        assert!(matches!(
+            Signal::table(&[], &[], Interpolation::Linear),
+            Err(SimError::InvalidCount {
+                name: "table samples",
+                ..
+            })
+        ));
+        assert!(matches!(
+            Signal::table(&[0.0, 1.0, 1.0], &[0.0; 3], Interpolation::ZeroOrderHold),
+            Err(SimError::InvalidTableEntry {
+                column: "time",
+                index: 2,
+                ..
+            })
+        ));
     }
 
     #[test]

@@ -57,7 +57,7 @@ impl Trace {
     /// The column called `name`.
     ///
     /// # Errors
-    /// [`SimError::UnknownColumn`] when there is none.
+    /// [`SimError::UnknownColumn`] when there is none, with the names that exist.
     pub fn column(&self, name: &str) -> Result<&[f64], SimError> {
         self.names
             .iter()
@@ -66,7 +66,37 @@ impl Trace {
             .map(|(_, column)| column.as_slice())
             .ok_or_else(|| SimError::UnknownColumn {
                 name: name.to_owned(),
+                available: self.names.clone(),
             })
+    }
+
+    /// The columns, in the order of [`Trace::names`].
+    pub fn columns(&self) -> &[Vec<f64>] {
+        &self.columns
+    }
+
+    /// A trace from named columns of equal length.
+    ///
+    /// # Errors
+    /// [`SimError::LengthMismatch`] when the numbers of names and columns differ, or a column
+    /// is not as long as the first.
+    pub fn from_columns(names: Vec<String>, columns: Vec<Vec<f64>>) -> Result<Self, SimError> {
+        if names.len() != columns.len() {
+            return Err(SimError::LengthMismatch {
+                what: "trace columns (one per name)",
+                expected: names.len(),
+                found: columns.len(),
+            });
+        }
+        let rows = columns.first().map_or(0, Vec::len);
+        if let Some(column) = columns.iter().find(|column| column.len() != rows) {
+            return Err(SimError::LengthMismatch {
+                what: "trace column rows",
+                expected: rows,
+                found: column.len(),
+            });
+        }
+        Ok(Self { names, columns })
     }
 
     /// Writes the trace as CSV: a header line of column names, then one line per row with
@@ -111,9 +141,34 @@ mod tests {
                 ..
             })
         ));
+        match trace.column("y") {
+            Err(SimError::UnknownColumn { name, available }) => {
+                assert_eq!(name, "y");
+                assert_eq!(available, ["t", "x"]);
+            }
+            other => panic!("expected UnknownColumn, got {other:?}"),
+        }
+        assert_eq!(
+            trace.column("y").unwrap_err().to_string(),
+            r#"no trace column named "y"; the columns are t, x"#
+        );
+        let rebuilt = Trace::from_columns(trace.names().to_vec(), trace.columns().to_vec());
+        assert_eq!(rebuilt.as_ref(), Ok(&trace));
         assert!(matches!(
-            trace.column("y"),
-            Err(SimError::UnknownColumn { .. })
+            Trace::from_columns(vec!["a".into()], vec![]),
+            Err(SimError::LengthMismatch {
+                expected: 1,
+                found: 0,
+                ..
+            })
+        ));
+        assert!(matches!(
+            Trace::from_columns(vec!["a".into(), "b".into()], vec![vec![1.0], vec![]]),
+            Err(SimError::LengthMismatch {
+                what: "trace column rows",
+                expected: 1,
+                found: 0
+            })
         ));
     }
 

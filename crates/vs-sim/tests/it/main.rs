@@ -10,6 +10,7 @@
 )]
 
 mod allocation;
+mod builder;
 mod common;
 mod determinism;
 mod errors_inventory;
