@@ -30,7 +30,7 @@
 mod builder;
 mod run_result;
 
-pub use builder::{ClosedLoopBuilder, NoReferenceModel};
+pub use builder::{ClosedLoopBuilder, MeasuredOutputs, NoReferenceModel};
 pub use run_result::{Channels, Diagnostics, RunOptions, RunResult};
 
 use nalgebra::SVector;

@@ -53,7 +53,7 @@ fn backlash_closed_form_matches_the_simulated_play_operator() {
         let exact = BacklashSine {
             half_width: d,
             slope: m,
-            amplitude: amplitude,
+            amplitude,
         }
         .describing_function()
         .unwrap();
@@ -114,7 +114,7 @@ fn hysteresis_backlash_case_matches_the_closed_form() {
         let exact = BacklashSine {
             half_width: d,
             slope: m,
-            amplitude: amplitude,
+            amplitude,
         }
         .describing_function()
         .unwrap();
@@ -315,7 +315,7 @@ fn backlash_closed_form_matches_fourier_on_random_cases() {
             let exact = BacklashSine {
                 half_width: d,
                 slope: m,
-                amplitude: amplitude,
+                amplitude,
             }
             .describing_function()
             .unwrap();

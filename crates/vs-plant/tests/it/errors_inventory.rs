@@ -266,3 +266,32 @@ fn hysteresis_state_at_a_rounded_corner_is_restored() {
         Err(PlantError::InitialOutputOutsideLoop { .. })
     ));
 }
+
+#[test]
+fn backlash_describing_function_arguments() {
+    use vs_plant::describing_function::BacklashSine;
+    let df = |half_width, slope, amplitude| {
+        BacklashSine {
+            half_width,
+            slope,
+            amplitude,
+        }
+        .describing_function()
+    };
+    assert_eq!(name_of(df(-0.1, 1.0, 1.0)), "D");
+    assert_eq!(name_of(df(f64::NAN, 1.0, 1.0)), "D");
+    assert_eq!(name_of(df(0.1, 0.0, 1.0)), "m");
+    assert_eq!(name_of(df(0.1, 1.0, f64::INFINITY)), "M");
+    assert!(matches!(
+        BacklashSine {
+            half_width: 1.0,
+            slope: 1.0,
+            amplitude: 0.5
+        }
+        .first_order_fit(1.0),
+        Err(PlantError::AmplitudeOutOfRange {
+            amplitude: 0.5,
+            minimum: 1.0
+        })
+    ));
+}

@@ -122,7 +122,7 @@ fn extreme_widths_match_the_fourier_integral_where_it_resolves_them() {
         let exact = BacklashSine {
             half_width: d,
             slope: m,
-            amplitude: amplitude,
+            amplitude,
         }
         .describing_function()
         .unwrap();

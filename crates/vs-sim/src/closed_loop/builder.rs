@@ -33,6 +33,16 @@ use crate::elements::{ElementBank, Passthrough};
 use crate::propagator::{ExactZoh, NoBlock, Propagator};
 use crate::signals::{LoadDisturbance, Signal};
 
+/// A measurement with `P` measured outputs: lets
+/// [`ClosedLoop::builder_from_state_space`] read the plant's output size from its
+/// controller's type.
+pub trait MeasuredOutputs<const P: usize> {}
+
+impl<const NM: usize, const P: usize, const R: usize> MeasuredOutputs<P>
+    for LoopMeasurement<NM, P, R>
+{
+}
+
 /// The reference-model slot of a builder that has none: the loop gets a [`NoBlock`] with
 /// the plant's step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -78,6 +88,9 @@ impl<Plant, Ctrl, const NP: usize>
 
 impl<Ctrl, const NP: usize, const M: usize, const P: usize>
     ClosedLoop<ExactZoh<NP, M, P>, NoBlock, Passthrough, Passthrough, Ctrl, NP, 0, 0>
+where
+    Ctrl: Controller<Output = SVector<f64, M>>,
+    Ctrl::Measurement: MeasuredOutputs<P>,
 {
     /// A builder for the loop of the LTI plant `sys`, discretised exactly (zero-order hold)
     /// over `step` and named `"plant"`, and `controller`. `NP`, `M` and `P` are inferred

@@ -155,7 +155,7 @@ fn closure_controllers_equal_the_controller_type() {
     let trace = sim.run(&RUN).unwrap();
     // Everything but the diagnostic S, which this law does not expose.
     assert_eq!(
-        &trace.names()[..],
+        trace.names(),
         &expected.names()[..expected.names().len() - 1]
     );
     for name in trace.names() {
