@@ -449,6 +449,36 @@ fn tables_closures_builder_and_run_results() {
         "step"
     );
 
+    /// A user's propagator that reports a step of 0.
+    struct NoStep;
+    impl vs_sim::propagator::Propagator<2, 1, 2> for NoStep {
+        fn name(&self) -> &'static str {
+            "no step"
+        }
+        fn step_size(&self) -> f64 {
+            0.0
+        }
+        fn advance(
+            &self,
+            _: f64,
+            _: &mut SVector<f64, 2>,
+            _: &SVector<f64, 1>,
+            _: &SVector<f64, 2>,
+        ) {
+        }
+        fn output(&self, _: f64, x: &SVector<f64, 2>, _: &SVector<f64, 1>) -> SVector<f64, 2> {
+            *x
+        }
+    }
+    assert_eq!(
+        parameter_of(
+            ClosedLoop::builder(NoStep, unit_sign_law(h))
+                .build()
+                .map(drop)
+        ),
+        "step"
+    );
+
     // Typed results.
     let mut sim = unit_sign_loop(h, h);
     assert_eq!(
