@@ -1,27 +1,5 @@
-//! A builder for [`ClosedLoop`] whose defaults make the common case short: no reference
-//! model, no disturbance, pass-through actuator and sensor, the plant at rest. A regulator
-//! needs a plant, a controller and an initial state:
-//!
-//! ```
-//! # use vs_sim::nalgebra::SVector;
-//! # use vs_sim::adapters::FnController;
-//! # use vs_sim::closed_loop::ClosedLoop;
-//! # use vs_control::LoopMeasurement;
-//! # use vs_design::{StateSpace, dense::from_rows};
-//! # let sys = StateSpace::from_pair(from_rows("A", &[&[0.0, 1.0], &[0.0, 0.0]])?, from_rows("B", &[&[0.0], &[1.0]])?)?;
-//! # let law = FnController::new(0.01, |m: &LoopMeasurement<0, 2, 0>| SVector::<f64, 1>::new(-m.measured_output.sum().signum()))?;
-//! let sim = ClosedLoop::builder_from_state_space(&sys, 0.001, law)?
-//!     .initial_state(SVector::from([1.0, 0.0]))
-//!     .build()?;
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
-//!
-//! The methods that change a part ([`ClosedLoopBuilder::actuator`],
-//! [`ClosedLoopBuilder::sensor`], [`ClosedLoopBuilder::reference_model`]) change the
-//! builder's type with it, so swapping the actuator is one call. The dimensions are
-//! inferred: `NP` from the initial state or the plant, the controller's output and
-//! measurement sizes from its types. [`ClosedLoopBuilder::build`] checks what
-//! [`ClosedLoop::start`] would check, so a loop that builds also starts.
+//! The builder of [`ClosedLoop`]: defaults for the parts a regulator does not need, and
+//! methods that change one part (and its type) at a time.
 
 use nalgebra::SVector;
 use vs_control::{Controller, LoopMeasurement};
@@ -48,7 +26,30 @@ impl<const NM: usize, const P: usize, const R: usize> MeasuredOutputs<P>
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct NoReferenceModel;
 
-/// The parts of a [`ClosedLoop`] being assembled; see the [module documentation](self).
+/// The parts of a [`ClosedLoop`] being assembled, with defaults that make the common case
+/// short: no reference model, no disturbance, pass-through actuator and sensor, the plant at
+/// rest. A regulator needs a plant, a controller and an initial state:
+///
+/// ```
+/// # use vs_sim::nalgebra::SVector;
+/// # use vs_sim::adapters::FnController;
+/// # use vs_sim::closed_loop::ClosedLoop;
+/// # use vs_control::LoopMeasurement;
+/// # use vs_design::{StateSpace, dense::from_rows};
+/// # let sys = StateSpace::from_pair(from_rows("A", &[&[0.0, 1.0], &[0.0, 0.0]])?, from_rows("B", &[&[0.0], &[1.0]])?)?;
+/// # let law = FnController::new(0.01, |m: &LoopMeasurement<0, 2, 0>| SVector::<f64, 1>::new(-m.measured_output.sum().signum()))?;
+/// let sim = ClosedLoop::builder_from_state_space(&sys, 0.001, law)?
+///     .initial_state(SVector::from([1.0, 0.0]))
+///     .build()?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// The methods that change a part ([`ClosedLoopBuilder::actuator`],
+/// [`ClosedLoopBuilder::sensor`], [`ClosedLoopBuilder::reference_model`]) change the
+/// builder's type with it, so swapping the actuator is one call. The dimensions are
+/// inferred: `NP` from the initial state or the plant, the controller's output and
+/// measurement sizes from its types. [`ClosedLoopBuilder::build`] checks what
+/// [`ClosedLoop::start`] would check, so a loop that builds also starts.
 #[derive(Debug, Clone)]
 #[must_use = "a builder does nothing until `build` is called"]
 pub struct ClosedLoopBuilder<
