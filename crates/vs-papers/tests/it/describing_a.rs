@@ -2,9 +2,7 @@
 //! inverts them to an amplitude ratio and a frequency, and back.
 
 use vs_plant::PlantError;
-use vs_plant::describing_function::{
-    FirstOrderFit, backlash_first_order_fit, backlash_operating_point,
-};
+use vs_plant::describing_function::{BacklashSine, FirstOrderFit, backlash_operating_point};
 
 /// Paper A reads K = 0.961, T = 0.085 off A_p row 2; with slope 1 they imply this D/M and ω.
 #[test]
@@ -14,7 +12,13 @@ fn paper_a_first_order_values() {
         time_constant: 0.085,
     };
     let point = backlash_operating_point(fit, 1.0).unwrap();
-    let back = backlash_first_order_fit(point.ratio, 1.0, 1.0, point.omega).unwrap();
+    let back = BacklashSine {
+        half_width: point.ratio,
+        slope: 1.0,
+        amplitude: 1.0,
+    }
+    .first_order_fit(point.omega)
+    .unwrap();
     assert!((back.gain - fit.gain).abs() < 1e-12);
     assert!((back.time_constant - fit.time_constant).abs() < 1e-12);
     println!(
@@ -24,7 +28,12 @@ fn paper_a_first_order_values() {
         point.omega * fit.time_constant
     );
     assert!(matches!(
-        backlash_first_order_fit(1.0, 1.0, 1.0, 1.0),
+        BacklashSine {
+            half_width: 1.0,
+            slope: 1.0,
+            amplitude: 1.0
+        }
+        .first_order_fit(1.0),
         Err(PlantError::AmplitudeOutOfRange { .. })
     ));
 }
