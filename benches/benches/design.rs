@@ -13,7 +13,7 @@ use vs_design::controllability::{RankOptions, controllability};
 use vs_design::dense::from_rows;
 use vs_design::placement::place_poles;
 use vs_design::regular_form::RegularForm;
-use vs_plant::describing_function::{BacklashSine, FourierConfig, describing_function};
+use vs_plant::describing_function::{BacklashSine, FourierOptions, describing_function};
 use vs_plant::nonlinear::Backlash;
 
 /// Seed of the random pairs (any fixed value; the same problems every run).
@@ -106,7 +106,7 @@ fn bench_describing_function(c: &mut Criterion) {
     });
     let mut element = Backlash::new(0.1, 1.0, 0.0, 0.0).unwrap_or_else(|e| panic!("{e}"));
     group.bench_function("backlash simulated, 4096 samples x 3 periods", |bench| {
-        bench.iter(|| describing_function(&mut element, black_box(1.0), FourierConfig::default()))
+        bench.iter(|| describing_function(&mut element, black_box(1.0), FourierOptions::default()))
     });
     group.finish();
 }

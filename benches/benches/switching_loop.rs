@@ -39,8 +39,8 @@ fn bench_controller_step(c: &mut Criterion) {
 
 fn bench_paper_b_controller_step(c: &mut Criterion) {
     use vs_control::{Controller, LoopMeasurement};
-    use vs_papers::paper_b::scenario::{PaperBConfig, Variation, sensor_only_loop, siso_loop};
-    let config = PaperBConfig::demonstration(Variation::Perturbed);
+    use vs_papers::paper_b::scenario::{PaperBOptions, Variation, sensor_only_loop, siso_loop};
+    let config = PaperBOptions::demonstration(Variation::Perturbed);
     let mut sensor_only = sensor_only_loop(&config)
         .unwrap_or_else(|e| fail(e))
         .controller;

@@ -23,7 +23,7 @@ use vs_design::Mat;
 use vs_design::dense::from_static;
 use vs_design::expm::zoh_discretise;
 use vs_papers::paper_a::printed::PAPER_A_D;
-use vs_papers::paper_a::scenario::{PaperAConfig, paper_a_design, printed_model, printed_plant};
+use vs_papers::paper_a::scenario::{PaperAOptions, paper_a_design, printed_model, printed_plant};
 use vs_sim::SimError;
 
 /// A step signal `before` for `t < time`, `after` from `time` on.
@@ -88,12 +88,12 @@ fn dot(a: &[f64; 5], b: &[f64; 5]) -> f64 {
 }
 
 impl HandWrittenPaperA {
-    /// The loop of [`PaperAConfig::figure_3a`] (1 p.u. step of r at t = 0, F = 0) at rest.
+    /// The loop of [`PaperAOptions::figure_3a`] (1 p.u. step of r at t = 0, F = 0) at rest.
     ///
     /// # Errors
     /// Errors of the design layer.
     pub fn figure_3a() -> Result<Self, SimError> {
-        let config = PaperAConfig::figure_3a()?;
+        let config = PaperAOptions::figure_3a()?;
         let design = paper_a_design(&config)?;
         let (ap, bp) = printed_plant();
         let (am, bm) = printed_model();

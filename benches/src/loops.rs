@@ -9,7 +9,7 @@ use vs_design::dense::from_static;
 use vs_design::{Mat, StateSpace};
 use vs_papers::paper_a::printed::PAPER_A_D;
 use vs_papers::paper_a::scenario::{
-    PaperAConfig, PaperALoop, paper_a_design, paper_a_loop, printed_model, printed_plant,
+    PaperALoop, PaperAOptions, paper_a_design, paper_a_loop, printed_model, printed_plant,
 };
 use vs_plant::block::LinearSystem;
 use vs_plant::nonlinear::Backlash;
@@ -54,7 +54,7 @@ pub const ACTUATOR_BACKLASH: f64 = 0.01;
 /// # Errors
 /// Errors of the design, control and simulation layers.
 pub fn paper_a_zoh_loop() -> Result<PaperALoop, SimError> {
-    paper_a_loop(&PaperAConfig::figure_3a()?)
+    paper_a_loop(&PaperAOptions::figure_3a()?)
 }
 
 /// An LTI block `(A, B, I, 0)` with five states and one input.
@@ -78,7 +78,7 @@ fn identity_output_block(
 /// Errors of the design, control and simulation layers ([`SimError::UnstableStep`] if the
 /// step left RK4's region).
 pub fn paper_a_rk4_loop() -> Result<PaperARk4Loop, SimError> {
-    let config = PaperAConfig::figure_3a()?;
+    let config = PaperAOptions::figure_3a()?;
     let design = paper_a_design(&config)?;
     let (ap, bp) = printed_plant();
     let (am, bm) = printed_model();

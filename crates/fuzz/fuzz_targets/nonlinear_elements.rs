@@ -28,7 +28,7 @@ use num_complex::Complex64;
 use vs_fuzz::{Num, checkable};
 use vs_plant::block::{ElementState, ScalarElement};
 use vs_plant::describing_function::{
-    FourierConfig, BacklashSine,
+    FourierOptions, BacklashSine,
     backlash_operating_point, describing_function, first_order_fit,
 };
 use vs_plant::nonlinear::{
@@ -153,7 +153,7 @@ fn check_describing_function<E: ScalarElement>(
     scale_ok: bool,
 ) {
     let amplitude = input.amplitude.value();
-    let config = FourierConfig {
+    let config = FourierOptions {
         samples_per_period: usize::from(input.samples),
         transient_periods: usize::from(input.transient_periods % 4),
     };
@@ -249,7 +249,7 @@ fn check_backlash_functions(d: f64, m: f64, input: &Input) {
         return;
     }
     if let Ok(mut play) = Backlash::new(d, m, 0.0, 0.0) {
-        let config = FourierConfig {
+        let config = FourierOptions {
             samples_per_period: samples,
             transient_periods: 2,
         };

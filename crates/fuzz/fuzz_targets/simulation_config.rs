@@ -30,7 +30,7 @@ use vs_design::expm::{matrix_exponential, zoh_discretise};
 use vs_fuzz::{ABS_FLOOR, Num, all_finite, dim, distance, frobenius, matrix, product, to_nalgebra};
 use vs_plant::block::LinearSystem;
 use vs_sim::SimError;
-use vs_sim::closed_loop::{ClosedLoop, RunConfig};
+use vs_sim::closed_loop::{ClosedLoop, RunOptions};
 use vs_sim::elements::Passthrough;
 use vs_sim::integrator::Integrator;
 use vs_sim::propagator::{ExactZoh, ExplicitBlock, NoBlock, Propagator};
@@ -197,10 +197,7 @@ fn exercise<P: Propagator<2, 1, 2>>(
 ) {
     let h = lp.plant.step_size();
     let steps_estimate = horizon / h;
-    let config = RunConfig {
-        horizon,
-        decimation,
-    };
+    let config = RunOptions::new(horizon).with_decimation(decimation);
     if steps_estimate.is_finite() && steps_estimate > MAX_STEPS {
         if steps_estimate > 4.3e9 {
             // Beyond 2³² − 1 steps: both must refuse before stepping.

@@ -8,7 +8,7 @@
 //! use nalgebra::{SVector, Vector2};
 //! use vs_control::sliding_mode::{ReachingLaw, SlidingModeOptions, SlidingModeRegulator, SwitchingMatrix};
 //! use vs_design::{StateSpace, dense::from_rows};
-//! use vs_sim::closed_loop::{ClosedLoop, RunConfig};
+//! use vs_sim::closed_loop::{ClosedLoop, RunOptions};
 //! use vs_sim::elements::Passthrough;
 //! use vs_sim::propagator::{ExactZoh, NoBlock};
 //!
@@ -31,7 +31,7 @@
 //!     sensor: Passthrough,
 //!     controller: SlidingModeRegulator::new(&plant, &surface, &options)?,
 //! };
-//! let trace = sim.run(&RunConfig { horizon: 4.0, decimation: 1 })?;
+//! let trace = sim.run(&RunOptions::new(4.0))?;
 //! // |S(0)| / η bounds the reaching time; then x decays as e^{−3 t}.
 //! let s = trace.column("S1")?;
 //! let s0 = s[0].abs();

@@ -30,6 +30,9 @@ pub struct RankOptions {
     /// two; for computed data, pass the data's relative accuracy here and compare with the PBH
     /// figures of [`controllability`]. See `docs/numerical-limits.md`, section 6.
     pub relative_tolerance: Option<f64>,
+    /// Reserved for options to come: build with `..Default::default()` or a constructor.
+    #[doc(hidden)]
+    pub non_exhaustive: crate::NonExhaustive,
 }
 
 impl Default for RankOptions {
@@ -37,6 +40,7 @@ impl Default for RankOptions {
     fn default() -> Self {
         Self {
             relative_tolerance: None,
+            non_exhaustive: crate::NonExhaustive::default(),
         }
     }
 }
@@ -452,6 +456,7 @@ mod tests {
         let b = mat(&[&[1.0]]);
         let opts = RankOptions {
             relative_tolerance: Some(-1.0),
+            ..Default::default()
         };
         assert!(matches!(
             controllability(a.as_ref(), b.as_ref(), &opts),

@@ -51,3 +51,10 @@ pub use state_space::StateSpace;
 #[doc = include_str!("../../../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
+
+/// The hidden last field of every options struct of the toolkit (`PlacementOptions`,
+/// `SlidingMetricsOptions`, …): it lets an options struct gain fields without breaking code
+/// that builds it with a struct literal ending in `..Default::default()` (or
+/// `..Options::new(…)`), the one way such literals are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct NonExhaustive(());

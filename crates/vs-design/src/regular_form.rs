@@ -27,6 +27,9 @@ pub struct RegularFormOptions {
     /// Relative tolerance on the top `n − m` rows of `MB` for a user-given M: their largest
     /// magnitude must not exceed `zero_tolerance · ‖M‖_F ‖B‖_F`. Default `1e-10`.
     pub zero_tolerance: f64,
+    /// Reserved for options to come: build with `..Default::default()` or a constructor.
+    #[doc(hidden)]
+    pub non_exhaustive: crate::NonExhaustive,
 }
 
 impl Default for RegularFormOptions {
@@ -34,6 +37,7 @@ impl Default for RegularFormOptions {
     fn default() -> Self {
         Self {
             zero_tolerance: 1e-10,
+            non_exhaustive: crate::NonExhaustive::default(),
         }
     }
 }
@@ -306,7 +310,8 @@ mod tests {
                 b.as_ref(),
                 good.as_ref(),
                 &RegularFormOptions {
-                    zero_tolerance: f64::NAN
+                    zero_tolerance: f64::NAN,
+                    ..Default::default()
                 }
             ),
             Err(DesignError::InvalidOption { .. })

@@ -35,6 +35,9 @@ pub struct SwitchingSurfaceOptions {
     pub placement: PlacementOptions,
     /// Options of the check of a user-given M.
     pub regular_form: RegularFormOptions,
+    /// Reserved for options to come: build with `..Default::default()` or a constructor.
+    #[doc(hidden)]
+    pub non_exhaustive: crate::NonExhaustive,
 }
 
 impl Default for SwitchingSurfaceOptions {
@@ -45,6 +48,7 @@ impl Default for SwitchingSurfaceOptions {
             c12: None,
             placement: PlacementOptions::default(),
             regular_form: RegularFormOptions::default(),
+            non_exhaustive: crate::NonExhaustive::default(),
         }
     }
 }

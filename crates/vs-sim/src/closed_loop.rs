@@ -47,16 +47,6 @@ use crate::trace::Trace;
 /// any intended mismatch.
 pub const PERIOD_TOLERANCE: f64 = 1e-9;
 
-/// Settings of a run.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RunConfig {
-    /// The final time T; the run covers the grid `0, h, …, ⌈T/h⌉ h` (the last point is the
-    /// first grid time at or after T, within [`PERIOD_TOLERANCE`] steps).
-    pub horizon: f64,
-    /// Record every `decimation`-th grid point (1 records all).
-    pub decimation: usize,
-}
-
 /// The parts of a closed loop. `NP` plant states, `NM` model states, `R` reference
 /// channels; the plant's input and output dimensions are fixed by the plant's
 /// [`Propagator`] and the controller.
@@ -168,7 +158,7 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
     /// actuator output turns non-finite.
     pub fn run<const M: usize, const P: usize>(
         &mut self,
-        config: &RunConfig,
+        config: &RunOptions,
     ) -> Result<Trace, SimError>
     where
         Plant: Propagator<NP, M, P>,
@@ -309,7 +299,7 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
     }
 
     /// Runs the loop from the initial states to the first grid time at or after `horizon`
-    /// (the grid of [`RunConfig::horizon`]) without recording, and returns the final state:
+    /// (the grid of [`RunOptions::horizon`]) without recording, and returns the final state:
     /// the states at `t_n`, and v and u of the last step `[t_{n−1}, t_n]`. The states equal
     /// the last row of [`ClosedLoop::run`] over the same horizon. Allocates nothing.
     ///

@@ -29,7 +29,7 @@
 //! use vs_design::{StateSpace, dense::from_rows};
 //! use vs_sim::adapters::FnControllerWithDiagnostics;
 //! use vs_sim::closed_loop::{ClosedLoop, RunOptions};
-//! use vs_sim::metrics::{SlidingMetricsConfig, sliding_metrics};
+//! use vs_sim::metrics::{SlidingMetricsOptions, sliding_metrics};
 //! use vs_sim::nalgebra::SVector;
 //!
 //! let sys = StateSpace::from_pair(
@@ -48,7 +48,7 @@
 //! let run = sim.run_result(&RunOptions::new(3.0))?;
 //! let s = run.diagnostics.column("S").unwrap_or_default();
 //! let u = run.actuator_outputs.channel(0).unwrap_or_default();
-//! let m = sliding_metrics(&run.time, s, &u, &SlidingMetricsConfig { band: 0.02, window: 0.1 })?;
+//! let m = sliding_metrics(&run.time, s, &u, &SlidingMetricsOptions::new(0.02, 0.1))?;
 //! // Reaching at √3 − 1 ≈ 0.732 s in continuous time.
 //! assert!((m.reaching_time.unwrap() - 0.72).abs() < 0.02);
 //! # Ok::<(), Box<dyn std::error::Error>>(())

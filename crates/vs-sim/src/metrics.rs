@@ -40,12 +40,27 @@ pub struct SlidingMetrics {
 
 /// Settings of [`sliding_metrics`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SlidingMetricsConfig {
+pub struct SlidingMetricsOptions {
     /// The band |S| ≤ band that counts as reached (> 0).
     pub band: f64,
     /// The window (seconds, > 0) of the moving mean removed from the control to obtain its
     /// high-frequency part.
     pub window: f64,
+    /// Reserved for options to come: build with `..Default::default()` or a constructor.
+    #[doc(hidden)]
+    pub non_exhaustive: vs_design::NonExhaustive,
+}
+
+impl SlidingMetricsOptions {
+    /// The band |S| ≤ `band` that counts as reached and the `window` (seconds) of the moving
+    /// mean removed from the control; both are checked by [`sliding_metrics`].
+    pub fn new(band: f64, window: f64) -> Self {
+        Self {
+            band,
+            window,
+            non_exhaustive: vs_design::NonExhaustive::default(),
+        }
+    }
 }
 
 /// Tracking-error integrals of one channel.
@@ -127,7 +142,7 @@ pub fn sliding_metrics(
     t: &[f64],
     s: &[f64],
     u: &[f64],
-    config: &SlidingMetricsConfig,
+    config: &SlidingMetricsOptions,
 ) -> Result<SlidingMetrics, SimError> {
     let ends = check_series(t, s)?;
     check_series(t, u)?;
@@ -329,10 +344,7 @@ mod tests {
             .zip(&s)
             .map(|(&t, &s)| if t < 1.0 { -2.0 } else { -200.0 * s })
             .collect();
-        let config = SlidingMetricsConfig {
-            band: 0.02,
-            window: 0.5,
-        };
+        let config = SlidingMetricsOptions::new(0.02, 0.5);
         let m = sliding_metrics(&t, &s, &u, &config).unwrap();
         // |1 − t| ≤ 0.02 first at t = 0.98 (within one sample).
         assert!((m.reaching_time.unwrap() - 0.98).abs() <= 1.5 * h);
@@ -350,16 +362,7 @@ mod tests {
         // The RMS of a ±2 square wave about its (nearly zero) mean is 2.
         let rms = m.control_high_frequency_rms.unwrap();
         assert!((rms - 2.0).abs() < 0.05, "{rms}");
-        let never = sliding_metrics(
-            &t,
-            &s,
-            &u,
-            &SlidingMetricsConfig {
-                band: 1e-3,
-                window: 0.5,
-            },
-        )
-        .unwrap();
+        let never = sliding_metrics(&t, &s, &u, &SlidingMetricsOptions::new(1e-3, 0.5)).unwrap();
         assert_eq!(never.reaching_time, None);
         assert_eq!(never.sliding_band, None);
     }
@@ -382,10 +385,7 @@ mod tests {
             tracking_metrics(&[0.0], &[0.0]),
             Err(SimError::LengthMismatch { .. })
         ));
-        let config = SlidingMetricsConfig {
-            band: 0.0,
-            window: 1.0,
-        };
+        let config = SlidingMetricsOptions::new(0.0, 1.0);
         assert!(matches!(
             sliding_metrics(&[0.0, 1.0], &[0.0; 2], &[0.0; 2], &config),
             Err(SimError::InvalidParameter { name: "band", .. })

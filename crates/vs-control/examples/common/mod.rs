@@ -16,9 +16,9 @@ use vs_design::StateSpace;
 use vs_design::dense::from_rows;
 use vs_plant::models::b747::{B747Lateral, LateralOutput};
 use vs_plant::nonlinear::Saturation;
-use vs_sim::closed_loop::{ClosedLoop, RunConfig};
+use vs_sim::closed_loop::{ClosedLoop, RunOptions};
 use vs_sim::elements::Passthrough;
-use vs_sim::metrics::{SlidingMetricsConfig, sliding_metrics, tracking_metrics};
+use vs_sim::metrics::{SlidingMetricsOptions, sliding_metrics, tracking_metrics};
 use vs_sim::propagator::{ExactZoh, NoBlock};
 use vs_sim::signals::{LoadDisturbance, Signal};
 use vs_sim::trace::Trace;
@@ -84,7 +84,7 @@ fn summarise(
         t,
         &s,
         trace.column("u1")?,
-        &SlidingMetricsConfig { band, window: 0.1 },
+        &SlidingMetricsOptions::new(band, 0.1),
     )?;
     let reaching_time = metrics.reaching_time.unwrap_or(f64::INFINITY);
     let max_after = metrics.sliding_band.unwrap_or(f64::INFINITY);
@@ -159,10 +159,7 @@ pub(crate) fn cart_pole() -> Result<ExampleRun, Box<dyn Error>> {
         sensor: Passthrough,
         controller: design.controller()?,
     };
-    let trace = sim.run(&RunConfig {
-        horizon,
-        decimation: 1,
-    })?;
+    let trace = sim.run(&RunOptions::new(horizon))?;
     let (reaching_time, max_abs_s_after_reaching, final_state_norm, peak_abs_u) =
         summarise(&trace, 4, 1, band)?;
     Ok(ExampleRun {
@@ -210,10 +207,7 @@ pub(crate) fn mimo_regulator() -> Result<ExampleRun, Box<dyn Error>> {
         sensor: Passthrough,
         controller: design.controller()?,
     };
-    let trace = sim.run(&RunConfig {
-        horizon,
-        decimation: 1,
-    })?;
+    let trace = sim.run(&RunOptions::new(horizon))?;
     let (reaching_time, max_abs_s_after_reaching, final_state_norm, peak_abs_u) =
         summarise(&trace, 4, 2, band)?;
     Ok(ExampleRun {
@@ -270,10 +264,7 @@ pub(crate) fn tracking() -> Result<ExampleRun, Box<dyn Error>> {
         sensor: Passthrough,
         controller: design.controller()?,
     };
-    let trace = sim.run(&RunConfig {
-        horizon,
-        decimation: 1,
-    })?;
+    let trace = sim.run(&RunOptions::new(horizon))?;
     let (reaching_time, max_abs_s_after_reaching, _, peak_abs_u) = summarise(&trace, 2, 1, band)?;
     let t = trace.column("t")?;
     let error: Vec<f64> = trace

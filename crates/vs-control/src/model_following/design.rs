@@ -231,6 +231,9 @@ pub struct ModelFollowingOptions {
     pub switching: SwitchingFunction,
     /// Relative tolerance of the Erzberger residual report. Default 1e-9.
     pub erzberger_tolerance: f64,
+    /// Reserved for options to come: build with `..Default::default()` or a constructor.
+    #[doc(hidden)]
+    pub non_exhaustive: vs_design::NonExhaustive,
 }
 
 impl Default for ModelFollowingOptions {
@@ -241,6 +244,7 @@ impl Default for ModelFollowingOptions {
             gain_floor: 0.0,
             switching: SwitchingFunction::Sign,
             erzberger_tolerance: 1e-9,
+            non_exhaustive: vs_design::NonExhaustive::default(),
         }
     }
 }

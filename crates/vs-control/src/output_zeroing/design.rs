@@ -42,6 +42,9 @@ pub struct OutputZeroingOptions {
     pub range_samples: usize,
     /// Relative margin added to the numerical influence integrals. Default 0.01.
     pub influence_margin: f64,
+    /// Reserved for options to come: build with `..Default::default()` or a constructor.
+    #[doc(hidden)]
+    pub non_exhaustive: vs_design::NonExhaustive,
 }
 
 impl Default for OutputZeroingOptions {
@@ -56,6 +59,7 @@ impl Default for OutputZeroingOptions {
             initial_state_bound: 1.0,
             range_samples: 401,
             influence_margin: 0.01,
+            non_exhaustive: vs_design::NonExhaustive::default(),
         }
     }
 }

@@ -15,7 +15,7 @@ use vs_design::dense::{eigenvalues, from_rows, relative_spectrum_distance};
 use vs_design::expm::matrix_exponential;
 use vs_design::sliding::sliding_mode_analysis;
 use vs_design::{Complex64, StateSpace};
-use vs_sim::closed_loop::{ClosedLoop, RunConfig};
+use vs_sim::closed_loop::{ClosedLoop, RunOptions};
 use vs_sim::elements::Passthrough;
 use vs_sim::propagator::{ExactZoh, NoBlock};
 use vs_sim::signals::{LoadDisturbance, Signal};
@@ -101,12 +101,7 @@ fn simulated_reaching_time(law: ReachingLaw, sample_period: f64, band: f64) -> f
         sensor: Passthrough,
         controller,
     };
-    let trace = sim
-        .run(&RunConfig {
-            horizon: 5.0,
-            decimation: 1,
-        })
-        .unwrap();
+    let trace = sim.run(&RunOptions::new(5.0)).unwrap();
     let (t, s) = (trace.column("t").unwrap(), trace.column("S1").unwrap());
     t.iter()
         .zip(s)
@@ -185,12 +180,7 @@ fn unit_vector_law_decreases_the_norm_of_s_at_rate_eta() {
         sensor: Passthrough,
         controller: design.controller().unwrap(),
     };
-    let trace = sim
-        .run(&RunConfig {
-            horizon: 3.0,
-            decimation: 1,
-        })
-        .unwrap();
+    let trace = sim.run(&RunOptions::new(3.0)).unwrap();
     let t = trace.column("t").unwrap();
     let (s1, s2) = (trace.column("S1").unwrap(), trace.column("S2").unwrap());
     let norm: Vec<f64> = s1.iter().zip(s2).map(|(a, b)| a.hypot(*b)).collect();
@@ -244,11 +234,7 @@ fn integral_surface_starts_at_zero_and_keeps_the_nominal_loop() {
             sensor: Passthrough,
             controller,
         };
-        sim.run(&RunConfig {
-            horizon,
-            decimation: 1,
-        })
-        .unwrap()
+        sim.run(&RunOptions::new(horizon)).unwrap()
     };
     let trace = run(0.4, design.controller().unwrap());
     let s1 = trace.column("S1").unwrap();

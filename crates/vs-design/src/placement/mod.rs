@@ -96,6 +96,9 @@ pub struct PlacementOptions {
     pub require_controllable: bool,
     /// Rank decisions of the staircase decomposition (controllable subspace, rank of B).
     pub rank: RankOptions,
+    /// Reserved for options to come: build with `..Default::default()` or a constructor.
+    #[doc(hidden)]
+    pub non_exhaustive: crate::NonExhaustive,
 }
 
 impl Default for PlacementOptions {
@@ -110,6 +113,7 @@ impl Default for PlacementOptions {
             allow_unstabilisable: false,
             require_controllable: false,
             rank: RankOptions::default(),
+            non_exhaustive: crate::NonExhaustive::default(),
         }
     }
 }

@@ -209,6 +209,7 @@ fn controllability_functions() {
     ));
     let bad_tolerance = RankOptions {
         relative_tolerance: Some(f64::NAN),
+        ..Default::default()
     };
     assert!(matches!(
         kalman_decomposition(a.as_ref(), b.as_ref(), &bad_tolerance),
@@ -505,7 +506,8 @@ fn regular_form_checks_a_b_and_m() {
             b.as_ref(),
             eye.as_ref(),
             &RegularFormOptions {
-                zero_tolerance: -1.0
+                zero_tolerance: -1.0,
+                ..Default::default()
             }
         ),
         Err(DesignError::InvalidOption {
@@ -688,6 +690,7 @@ fn placement_checks_a_b_and_rank_options() {
     let bad_rank = PlacementOptions {
         rank: RankOptions {
             relative_tolerance: Some(-1.0),
+            ..Default::default()
         },
         ..PlacementOptions::default()
     };

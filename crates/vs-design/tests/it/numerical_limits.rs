@@ -513,6 +513,7 @@ fn default_staircase_tolerance_misses_hidden_modes_that_pbh_finds() {
                 b.as_ref(),
                 &RankOptions {
                     relative_tolerance: Some(1e-9),
+                    ..Default::default()
                 },
             )
             .unwrap();
@@ -543,6 +544,7 @@ fn no_fixed_threshold_separates_amplified_zeros_from_weak_couplings() {
             b.as_ref(),
             &RankOptions {
                 relative_tolerance: Some(t),
+                ..Default::default()
             },
         )
         .unwrap()

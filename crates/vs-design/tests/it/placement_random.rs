@@ -141,7 +141,7 @@ proptest! {
         // above the default rank threshold 10 n² ε ‖[A B]‖ ≈ 1.4e-12 (seen at n = 10): use a
         // threshold of 1e-9 relative, still far below the smallest true staircase entry (~1e-2).
         let options = PlacementOptions {
-            rank: RankOptions { relative_tolerance: Some(1e-9) },
+            rank: RankOptions { relative_tolerance: Some(1e-9), ..Default::default() },
             ..PlacementOptions::default()
         };
         let p = match place_poles(a.as_ref(), b.as_ref(), &poles, &options) {

@@ -61,7 +61,7 @@ pub type PaperALoop = ClosedLoop<
 
 /// Settings of a paper-A run; the named constructors give the paper's two experiments.
 #[derive(Debug, Clone, PartialEq)]
-pub struct PaperAConfig {
+pub struct PaperAOptions {
     /// The switching vector.
     pub surface: SurfaceChoice,
     /// `sign` or a boundary layer.
@@ -87,7 +87,7 @@ pub struct PaperAConfig {
     pub true_plant: Option<(SMatrix<f64, 5, 5>, SVector<f64, 5>)>,
 }
 
-impl PaperAConfig {
+impl PaperAOptions {
     /// Fig. 3a: a 1 p.u. step of the model input r from rest, F = 0, with the computed C,
     /// `sign`, h = T_c = 1e-4 s, bounds 20 % on A_p, 10 % on B_p, f̄ = 0.2, η = 1.
     ///
@@ -110,7 +110,7 @@ impl PaperAConfig {
     }
 
     /// Fig. 3b: a step of `change` p.u. (±0.2 in the paper) of the plant's speed reference F
-    /// at t = 0 with r = 0; otherwise as [`PaperAConfig::figure_3a`].
+    /// at t = 0 with r = 0; otherwise as [`PaperAOptions::figure_3a`].
     ///
     /// # Errors
     /// [`SimError::InvalidParameter`] for a non-finite change.
@@ -185,7 +185,7 @@ pub fn switching_vector(choice: SurfaceChoice) -> Result<[f64; 5], SimError> {
 ///
 /// # Errors
 /// Errors of the design and control layers.
-pub fn paper_a_design(config: &PaperAConfig) -> Result<ModelFollowingDesign, SimError> {
+pub fn paper_a_design(config: &PaperAOptions) -> Result<ModelFollowingDesign, SimError> {
     let (ap, bp) = printed_plant();
     let (am, bm) = printed_model();
     let d = SVector::<f64, 5>::from(PAPER_A_D);
@@ -217,7 +217,7 @@ pub fn paper_a_design(config: &PaperAConfig) -> Result<ModelFollowingDesign, Sim
 ///
 /// # Errors
 /// Errors of the design, control and simulation layers (bad steps or periods).
-pub fn paper_a_loop(config: &PaperAConfig) -> Result<PaperALoop, SimError> {
+pub fn paper_a_loop(config: &PaperAOptions) -> Result<PaperALoop, SimError> {
     let design = paper_a_design(config)?;
     let controller = design.controller::<5, 1, 1, 1>(config.controller_period)?;
     let (ap, bp) = config.true_plant.unwrap_or_else(printed_plant);

@@ -15,7 +15,7 @@ use vs_plant::models::gear::{GearEquilibrium, GearTruthModel};
 
 use crate::paper_a::printed::{paper_a_gear_truth_model, paper_a_reconstruction};
 
-use crate::paper_a::scenario::{PaperAConfig, paper_a_loop};
+use crate::paper_a::scenario::{PaperAOptions, paper_a_loop};
 use vs_control::model_following::ModelFollowingController;
 use vs_sim::SimError;
 use vs_sim::closed_loop::ClosedLoop;
@@ -108,7 +108,7 @@ pub type TruthLoop = ClosedLoop<
 ///
 /// # Errors
 /// Errors of the design and simulation layers.
-pub fn truth_loop(config: &PaperAConfig, load_torque: Signal) -> Result<TruthLoop, SimError> {
+pub fn truth_loop(config: &PaperAOptions, load_torque: Signal) -> Result<TruthLoop, SimError> {
     let linear = paper_a_loop(config)?;
     let plant = TruthPlant::paper_a()?;
     let e1 = SVector::<f64, 6>::x();

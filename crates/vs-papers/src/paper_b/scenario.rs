@@ -170,7 +170,7 @@ pub fn uncertainty_box(
 
 /// Settings of a paper-B run.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PaperBConfig {
+pub struct PaperBOptions {
     /// Integration step h (plant, actuator and sensor elements).
     pub step: f64,
     /// Controller period T_c (a multiple of h).
@@ -185,7 +185,7 @@ pub struct PaperBConfig {
     pub initial_state: [f64; 4],
 }
 
-impl PaperBConfig {
+impl PaperBOptions {
     /// The demonstrations' set-up: h = T_c = 1 ms, boundary layer φ = 0.02 rad/s, η = 0.2,
     /// [`INITIAL_STATE`].
     pub fn demonstration(variation: Variation) -> Self {
@@ -292,7 +292,7 @@ pub fn mimo_coordinates() -> Result<OutputCoordinates, SimError> {
     )?)
 }
 
-fn options(config: &PaperBConfig, command_range: f64) -> OutputZeroingOptions {
+fn options(config: &PaperBOptions, command_range: f64) -> OutputZeroingOptions {
     let x0 = config.initial_state;
     OutputZeroingOptions {
         switching: config.switching,
@@ -313,7 +313,10 @@ fn poles(list: &[f64]) -> Vec<Complex64> {
 ///
 /// # Errors
 /// Errors of the control layer.
-pub fn siso_design(config: &PaperBConfig, actuator: bool) -> Result<OutputZeroingDesign, SimError> {
+pub fn siso_design(
+    config: &PaperBOptions,
+    actuator: bool,
+) -> Result<OutputZeroingDesign, SimError> {
     let coords = siso_coordinates()?;
     let observer = ReducedOrderObserver::by_placement(
         &coords,
@@ -335,7 +338,7 @@ pub fn siso_design(config: &PaperBConfig, actuator: bool) -> Result<OutputZeroin
 ///
 /// # Errors
 /// Errors of the control layer.
-pub fn mimo_design(config: &PaperBConfig) -> Result<OutputZeroingDesign, SimError> {
+pub fn mimo_design(config: &PaperBOptions) -> Result<OutputZeroingDesign, SimError> {
     let coords = mimo_coordinates()?;
     let observer = ReducedOrderObserver::by_placement(
         &coords,
@@ -371,7 +374,7 @@ fn actuator_element(variation: Variation) -> Result<Hysteresis, SimError> {
 /// with the given actuator and sensor banks and controller.
 fn output_feedback_loop<const M: usize, const P: usize, A, S, C>(
     sys: &StateSpace,
-    config: &PaperBConfig,
+    config: &PaperBOptions,
     actuator: A,
     sensor: S,
     controller: C,
@@ -393,7 +396,7 @@ fn output_feedback_loop<const M: usize, const P: usize, A, S, C>(
 ///
 /// # Errors
 /// Errors of the design, control and simulation layers.
-pub fn sensor_only_loop(config: &PaperBConfig) -> Result<SensorOnlyLoop, SimError> {
+pub fn sensor_only_loop(config: &PaperBOptions) -> Result<SensorOnlyLoop, SimError> {
     let design = siso_design(config, false)?;
     output_feedback_loop(
         &siso_plant()?,
@@ -408,7 +411,7 @@ pub fn sensor_only_loop(config: &PaperBConfig) -> Result<SensorOnlyLoop, SimErro
 ///
 /// # Errors
 /// Errors of the design, control and simulation layers.
-pub fn siso_loop(config: &PaperBConfig) -> Result<SisoLoop, SimError> {
+pub fn siso_loop(config: &PaperBOptions) -> Result<SisoLoop, SimError> {
     let design = siso_design(config, true)?;
     output_feedback_loop(
         &siso_plant()?,
@@ -423,7 +426,7 @@ pub fn siso_loop(config: &PaperBConfig) -> Result<SisoLoop, SimError> {
 ///
 /// # Errors
 /// Errors of the design, control and simulation layers.
-pub fn mimo_loop(config: &PaperBConfig) -> Result<MimoLoop, SimError> {
+pub fn mimo_loop(config: &PaperBOptions) -> Result<MimoLoop, SimError> {
     let design = mimo_design(config)?;
     let x0 = config.initial_state;
     output_feedback_loop(
@@ -506,7 +509,7 @@ impl Controller for YawDamper {
 ///
 /// # Errors
 /// Errors of the plant and simulation layers.
-pub fn yaw_damper_loop(config: &PaperBConfig) -> Result<YawDamperLoop, SimError> {
+pub fn yaw_damper_loop(config: &PaperBOptions) -> Result<YawDamperLoop, SimError> {
     output_feedback_loop(
         &siso_plant()?,
         config,

@@ -3,8 +3,8 @@
 
 use crate::paper_b::scenario::{
     ACTUATOR_NOMINAL, COMMAND_RANGE, DESIGN_INTERSECTION_UNCERTAINTY, DESIGN_SLOPE_UNCERTAINTY,
-    INITIAL_STATE, MIMO_COMMAND_RANGE, MIMO_DESIGN_SLOPE_UNCERTAINTY, PaperBConfig, SENSOR_NOMINAL,
-    TRUE_INTERSECTION_VARIATION, TRUE_SLOPE_VARIATION, Variation, YAW_DAMPER_GAIN,
+    INITIAL_STATE, MIMO_COMMAND_RANGE, MIMO_DESIGN_SLOPE_UNCERTAINTY, PaperBOptions,
+    SENSOR_NOMINAL, TRUE_INTERSECTION_VARIATION, TRUE_SLOPE_VARIATION, Variation, YAW_DAMPER_GAIN,
     YAW_DAMPER_WASHOUT, mimo_design, mimo_loop, mimo_plant, sensor_only_loop, siso_design,
     siso_loop, siso_plant, true_coefficients, yaw_damper_loop,
 };
@@ -12,7 +12,7 @@ use vs_control::output_zeroing::check_output_zeroing_plant;
 use vs_design::dense::eigenvalues;
 use vs_plant::models::b747::{B747Inputs, B747Lateral, LateralOutput};
 use vs_plant::nonlinear::hysteresis::HysteresisCoefficients;
-use vs_sim::closed_loop::RunConfig;
+use vs_sim::closed_loop::RunOptions;
 use vs_sim::trace::Trace;
 
 use super::Context;
@@ -163,13 +163,13 @@ fn tables(ctx: &mut Context) -> Result<(), String> {
     );
 
     // Observer.
-    let config = PaperBConfig::demonstration(Variation::Nominal);
+    let config = PaperBOptions::demonstration(Variation::Nominal);
     for (label, key, design) in [
         ("SISO", "siso", siso_design(&config, true).map_err(e)?),
         (
             "MIMO",
             "mimo",
-            mimo_design(&PaperBConfig::demonstration(Variation::IntersectionsOnly)).map_err(e)?,
+            mimo_design(&PaperBOptions::demonstration(Variation::IntersectionsOnly)).map_err(e)?,
         ),
     ] {
         let obs = design.observer();
@@ -391,10 +391,7 @@ fn runs(ctx: &mut Context) -> Result<(), String> {
     ctx.report
         .heading(3, "B.2 Demonstrations on the 747 (section VI)");
     let horizon = if ctx.quick { 4.0 } else { HORIZON };
-    let run = RunConfig {
-        horizon,
-        decimation: 1,
-    };
+    let run = RunOptions::new(horizon);
     ctx.report.para(&format!(
         "Set-up: plant discretised exactly (ZOH) at h = 1 ms, the controller sampled at T_c = \
          1 ms with its reduced-order observer discretised exactly at T_c, actuator and sensor \
@@ -432,7 +429,7 @@ fn runs(ctx: &mut Context) -> Result<(), String> {
             Variation::Perturbed,
         ),
     ] {
-        let config = PaperBConfig::demonstration(variation);
+        let config = PaperBOptions::demonstration(variation);
         let trace = if actuator {
             siso_loop(&config).map_err(e)?.run(&run).map_err(e)?
         } else {
@@ -457,7 +454,7 @@ fn runs(ctx: &mut Context) -> Result<(), String> {
             fig3 = Some(trace);
         }
     }
-    let config = PaperBConfig::demonstration(Variation::IntersectionsOnly);
+    let config = PaperBOptions::demonstration(Variation::IntersectionsOnly);
     let mimo = mimo_loop(&config).map_err(e)?.run(&run).map_err(e)?;
     let y2: Vec<f64> = col(&mimo, "xp3")?
         .iter()
@@ -489,7 +486,7 @@ fn runs(ctx: &mut Context) -> Result<(), String> {
             &o,
         ));
     }
-    let config = PaperBConfig::demonstration(Variation::Perturbed);
+    let config = PaperBOptions::demonstration(Variation::Perturbed);
     let damper = yaw_damper_loop(&config).map_err(e)?.run(&run).map_err(e)?;
     let (enter, band, held) = band_entry(
         &damper,
@@ -619,7 +616,7 @@ fn runs(ctx: &mut Context) -> Result<(), String> {
     let t = col(&trace, "t")?;
     let after = t.iter().position(|&x| x >= 1.0).unwrap_or(0);
     let y_tail = abs_max(&col(&trace, "xp2")?[after..]);
-    let bound = siso_design(&PaperBConfig::demonstration(Variation::Perturbed), true)
+    let bound = siso_design(&PaperBOptions::demonstration(Variation::Perturbed), true)
         .map_err(e)?
         .sensor_error_bound()[0];
     ctx.summary.number(

@@ -37,8 +37,8 @@ static COUNTING: Counting = Counting;
 
 #[test]
 fn paper_a_loop_steps_without_allocating() {
-    use vs_papers::paper_a::scenario::{PaperAConfig, paper_a_loop};
-    let mut sim = paper_a_loop(&PaperAConfig::figure_3a().unwrap()).unwrap();
+    use vs_papers::paper_a::scenario::{PaperAOptions, paper_a_loop};
+    let mut sim = paper_a_loop(&PaperAOptions::figure_3a().unwrap()).unwrap();
     let mut state = sim.start().unwrap();
     // The full Fig. 3a horizon, 2 s at h = 1e-4 s: 20,000 closed-loop steps with the
     // reference model, the VSMFC, the disturbance term and both exact-ZOH blocks.
@@ -60,10 +60,10 @@ fn paper_a_loop_steps_without_allocating() {
 
 #[test]
 fn paper_b_loops_step_without_allocating() {
-    use vs_papers::paper_b::scenario::{PaperBConfig, Variation, mimo_loop, siso_loop};
+    use vs_papers::paper_b::scenario::{PaperBOptions, Variation, mimo_loop, siso_loop};
     // The SISO loop with actuator and sensor hysteresis (observer, tabulated envelope
     // inverses, hysteresis-aware command) and the 2×2 MIMO loop: 2,000 steps of 1 ms each.
-    let mut siso = siso_loop(&PaperBConfig::demonstration(Variation::Perturbed)).unwrap();
+    let mut siso = siso_loop(&PaperBOptions::demonstration(Variation::Perturbed)).unwrap();
     let mut state = siso.start().unwrap();
     let before = ALLOCATIONS.with(Cell::get);
     for _ in 0..2_000 {
@@ -71,7 +71,7 @@ fn paper_b_loops_step_without_allocating() {
     }
     let after = ALLOCATIONS.with(Cell::get);
     assert_eq!(after - before, 0, "allocations in 2,000 SISO steps");
-    let mut mimo = mimo_loop(&PaperBConfig::demonstration(Variation::IntersectionsOnly)).unwrap();
+    let mut mimo = mimo_loop(&PaperBOptions::demonstration(Variation::IntersectionsOnly)).unwrap();
     let mut state = mimo.start().unwrap();
     let before = ALLOCATIONS.with(Cell::get);
     for _ in 0..2_000 {

@@ -1,9 +1,9 @@
 //! Chattering of the sampled paper-A loop: the band scales with the controller period.
 
-use vs_papers::paper_a::scenario::{PaperAConfig, paper_a_loop};
+use vs_papers::paper_a::scenario::{PaperAOptions, paper_a_loop};
 use vs_sim::SimError;
-use vs_sim::closed_loop::RunConfig;
-use vs_sim::metrics::{SlidingMetricsConfig, sliding_metrics};
+use vs_sim::closed_loop::RunOptions;
+use vs_sim::metrics::{SlidingMetricsOptions, sliding_metrics};
 
 /// Paper A's sign-law loop at h = T_c = `period` (or a given step), run over `horizon`.
 struct Chatter {
@@ -13,16 +13,13 @@ struct Chatter {
 }
 
 fn chatter(step: f64, period: f64, horizon: f64) -> Result<Chatter, SimError> {
-    let config = PaperAConfig {
+    let config = PaperAOptions {
         step,
         controller_period: period,
-        ..PaperAConfig::figure_3a()?
+        ..PaperAOptions::figure_3a()?
     };
     let mut sim = paper_a_loop(&config)?;
-    let trace = sim.run(&RunConfig {
-        horizon,
-        decimation: 1,
-    })?;
+    let trace = sim.run(&RunOptions::new(horizon))?;
     let (t, s, u, k) = (
         trace.column("t")?,
         trace.column("S1")?,
@@ -34,10 +31,7 @@ fn chatter(step: f64, period: f64, horizon: f64) -> Result<Chatter, SimError> {
         t,
         s,
         u,
-        &SlidingMetricsConfig {
-            band: 2.0 * gain_max * period,
-            window: 100.0 * period,
-        },
+        &SlidingMetricsOptions::new(2.0 * gain_max * period, 100.0 * period),
     )?;
     Ok(Chatter {
         band: m.sliding_band.unwrap_or(f64::INFINITY),

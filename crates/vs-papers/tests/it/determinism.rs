@@ -12,11 +12,11 @@ use faer::Mat;
 use vs_design::Complex64;
 use vs_design::placement::{PlacementOptions, place_poles};
 use vs_design::regular_form::RegularForm;
-use vs_papers::paper_a::scenario::{PaperAConfig, paper_a_loop, printed_plant};
-use vs_papers::paper_b::scenario::{PaperBConfig, Variation, siso_loop};
+use vs_papers::paper_a::scenario::{PaperAOptions, paper_a_loop, printed_plant};
+use vs_papers::paper_b::scenario::{PaperBOptions, Variation, siso_loop};
 use vs_sim::SimError;
-use vs_sim::closed_loop::RunConfig;
-use vs_sim::metrics::{SlidingMetricsConfig, sliding_metrics};
+use vs_sim::closed_loop::RunOptions;
+use vs_sim::metrics::{SlidingMetricsOptions, sliding_metrics};
 use vs_sim::monte_carlo::{
     Campaign, CampaignOptions, ParameterBounds, Progress, Summary, run_campaign,
 };
@@ -77,24 +77,14 @@ fn design_bits() -> Vec<u64> {
 }
 
 fn paper_a_bits() -> Vec<u64> {
-    let mut sim = paper_a_loop(&PaperAConfig::figure_3a().unwrap()).unwrap();
-    let trace = sim
-        .run(&RunConfig {
-            horizon: 0.1,
-            decimation: 1,
-        })
-        .unwrap();
+    let mut sim = paper_a_loop(&PaperAOptions::figure_3a().unwrap()).unwrap();
+    let trace = sim.run(&RunOptions::new(0.1)).unwrap();
     trace_bits(&trace)
 }
 
 fn paper_b_bits() -> Vec<u64> {
-    let mut sim = siso_loop(&PaperBConfig::demonstration(Variation::Perturbed)).unwrap();
-    let trace = sim
-        .run(&RunConfig {
-            horizon: 1.0,
-            decimation: 1,
-        })
-        .unwrap();
+    let mut sim = siso_loop(&PaperBOptions::demonstration(Variation::Perturbed)).unwrap();
+    let trace = sim.run(&RunOptions::new(1.0)).unwrap();
     trace_bits(&trace)
 }
 
@@ -145,25 +135,14 @@ fn chatter_campaign(threads: usize) -> Campaign<Vec<f64>, ChatterRun> {
     };
     run_campaign(&options, bounds.uniform_sampler(), |_, p: &Vec<f64>| {
         let (ap, bp) = printed_plant();
-        let config = PaperAConfig {
+        let config = PaperAOptions {
             true_plant: Some((ap * p[0], bp * p[1])),
-            ..PaperAConfig::figure_3a()?
+            ..PaperAOptions::figure_3a()?
         };
         let mut sim = paper_a_loop(&config)?;
-        let trace = sim.run(&RunConfig {
-            horizon: 0.05,
-            decimation: 1,
-        })?;
+        let trace = sim.run(&RunOptions::new(0.05))?;
         let (t, s, u) = (trace.column("t")?, trace.column("S1")?, trace.column("u1")?);
-        let m = sliding_metrics(
-            t,
-            s,
-            u,
-            &SlidingMetricsConfig {
-                band: 0.01,
-                window: 0.01,
-            },
-        )?;
+        let m = sliding_metrics(t, s, u, &SlidingMetricsOptions::new(0.01, 0.01))?;
         let (xm2, xp2) = (trace.column("xm2")?, trace.column("xp2")?);
         Ok::<_, SimError>(ChatterRun {
             final_speed_error: xm2[xm2.len() - 1] - xp2[xp2.len() - 1],

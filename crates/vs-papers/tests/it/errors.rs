@@ -2,10 +2,10 @@
 //! `docs/errors.md`).
 
 use vs_control::ControlError;
-use vs_papers::paper_a::scenario::{PaperAConfig, paper_a_design, paper_a_loop};
+use vs_papers::paper_a::scenario::{PaperAOptions, paper_a_design, paper_a_loop};
 use vs_papers::paper_a::truth::truth_loop;
 use vs_papers::paper_b::scenario::{
-    PaperBConfig, Variation, YawDamper, mimo_design, mimo_loop, sensor_only_loop, siso_design,
+    PaperBOptions, Variation, YawDamper, mimo_design, mimo_loop, sensor_only_loop, siso_design,
     siso_loop, uncertainty_box, yaw_damper_loop,
 };
 use vs_plant::PlantError;
@@ -22,11 +22,11 @@ fn parameter_of<T: std::fmt::Debug>(r: Result<T, SimError>) -> &'static str {
 #[test]
 fn paper_a_scenarios() {
     assert_eq!(
-        parameter_of(PaperAConfig::figure_3b(f64::NAN)),
+        parameter_of(PaperAOptions::figure_3b(f64::NAN)),
         "step level"
     );
-    let base = PaperAConfig::figure_3a().unwrap();
-    let loose = PaperAConfig {
+    let base = PaperAOptions::figure_3a().unwrap();
+    let loose = PaperAOptions {
         a_relative_bound: f64::NAN,
         ..base.clone()
     };
@@ -37,7 +37,7 @@ fn paper_a_scenarios() {
             ..
         }))
     ));
-    let no_eta = PaperAConfig {
+    let no_eta = PaperAOptions {
         eta: 0.0,
         ..base.clone()
     };
@@ -48,7 +48,7 @@ fn paper_a_scenarios() {
             ..
         }))
     ));
-    let no_period = PaperAConfig {
+    let no_period = PaperAOptions {
         controller_period: 0.0,
         ..base.clone()
     };
@@ -59,7 +59,7 @@ fn paper_a_scenarios() {
             ..
         }))
     ));
-    let no_step = PaperAConfig {
+    let no_step = PaperAOptions {
         step: -1e-4,
         ..base
     };
@@ -91,8 +91,8 @@ fn paper_b_scenarios() {
     assert_eq!(parameter_of(YawDamper::new(f64::NAN, 1.0, 0.01)), "gain");
     assert_eq!(parameter_of(YawDamper::new(1.0, 0.0, 0.01)), "washout pole");
     assert_eq!(parameter_of(YawDamper::new(1.0, 1.0, -0.01)), "period");
-    let base = PaperBConfig::demonstration(Variation::Nominal);
-    let no_eta = PaperBConfig { eta: -1.0, ..base };
+    let base = PaperBOptions::demonstration(Variation::Nominal);
+    let no_eta = PaperBOptions { eta: -1.0, ..base };
     let eta_refused = |r: Result<(), SimError>| {
         assert!(matches!(
             r,
@@ -107,6 +107,6 @@ fn paper_b_scenarios() {
     eta_refused(sensor_only_loop(&no_eta).map(|_| ()));
     eta_refused(siso_loop(&no_eta).map(|_| ()));
     eta_refused(mimo_loop(&no_eta).map(|_| ()));
-    let no_step = PaperBConfig { step: 0.0, ..base };
+    let no_step = PaperBOptions { step: 0.0, ..base };
     assert_eq!(parameter_of(yaw_damper_loop(&no_step)), "step");
 }

@@ -6,10 +6,10 @@ use nalgebra::{SMatrix, SVector};
 use vs_design::dense::{from_static, to_static};
 use vs_design::expm::matrix_exponential;
 use vs_papers::paper_a::scenario::{
-    PaperAConfig, SurfaceChoice, paper_a_loop, printed_model, printed_plant, switching_vector,
+    PaperAOptions, SurfaceChoice, paper_a_loop, printed_model, printed_plant, switching_vector,
 };
-use vs_sim::closed_loop::RunConfig;
-use vs_sim::metrics::{SlidingMetricsConfig, sliding_metrics, tracking_metrics};
+use vs_sim::closed_loop::RunOptions;
+use vs_sim::metrics::{SlidingMetricsOptions, sliding_metrics, tracking_metrics};
 
 /// The ideal sliding motion (continuous time, S ≡ 0, u = u_eq with the true matrices) from
 /// rest under a constant model input r, solved in closed form with a matrix exponential of
@@ -52,14 +52,9 @@ struct Outcome {
     model_speed_final: f64,
 }
 
-fn run(config: &PaperAConfig, horizon: f64, settle: f64) -> Outcome {
+fn run(config: &PaperAOptions, horizon: f64, settle: f64) -> Outcome {
     let mut sim = paper_a_loop(config).unwrap();
-    let trace = sim
-        .run(&RunConfig {
-            horizon,
-            decimation: 1,
-        })
-        .unwrap();
+    let trace = sim.run(&RunOptions::new(horizon)).unwrap();
     let t = trace.column("t").unwrap();
     let s = trace.column("S1").unwrap();
     let u = trace.column("u1").unwrap();
@@ -68,7 +63,7 @@ fn run(config: &PaperAConfig, horizon: f64, settle: f64) -> Outcome {
     let xp2 = trace.column("xp2").unwrap();
     let gain_max = k.iter().copied().fold(0.0, f64::max);
     let band = 2.0 * gain_max * config.controller_period;
-    let m = sliding_metrics(t, s, u, &SlidingMetricsConfig { band, window: 0.01 }).unwrap();
+    let m = sliding_metrics(t, s, u, &SlidingMetricsOptions::new(band, 0.01)).unwrap();
     let start = t.iter().position(|&x| x >= settle).unwrap();
     let half = t.iter().position(|&x| x >= 0.5 - 1e-9).unwrap();
     let e: Vec<f64> = xm2[start..]
@@ -90,7 +85,7 @@ fn run(config: &PaperAConfig, horizon: f64, settle: f64) -> Outcome {
 
 #[test]
 fn computed_c_step_reaches_and_tracks() {
-    let config = PaperAConfig::figure_3a().unwrap();
+    let config = PaperAOptions::figure_3a().unwrap();
     let o = run(&config, 2.0, 0.5);
     eprintln!(
         "computed C: reaching {:?}, band {:?}, max speed error after 0.5 s {:.3e}, k_max {:.3}, xm2(end) {:.4}",
@@ -124,9 +119,9 @@ fn computed_c_step_reaches_and_tracks() {
 fn printed_c_follows_its_unstable_sliding_motion() {
     // The printed C's sliding eigenvalues on the 5-state pair include +1.04 and +3.02
     // (vs-design's tests): the error grows like e^{3t}, as the ideal sliding motion predicts.
-    let config = PaperAConfig {
+    let config = PaperAOptions {
         surface: SurfaceChoice::Printed,
-        ..PaperAConfig::figure_3a().unwrap()
+        ..PaperAOptions::figure_3a().unwrap()
     };
     let o = run(&config, 1.0, 0.5);
     let predicted = ideal_sliding_speed_error(
@@ -157,9 +152,9 @@ fn perturbed_plants_inside_the_bounds_keep_the_sliding_mode() {
             *x *= 1.0 + 0.2 * sign;
         }
         let bp = bp0 * (1.0 + 0.1 * sb);
-        let config = PaperAConfig {
+        let config = PaperAOptions {
             true_plant: Some((ap, bp)),
-            ..PaperAConfig::figure_3a().unwrap()
+            ..PaperAOptions::figure_3a().unwrap()
         };
         let o = run(&config, 2.0, 0.5);
         let predicted = ideal_sliding_speed_error(

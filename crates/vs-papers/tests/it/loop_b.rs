@@ -11,10 +11,10 @@ use vs_control::output_zeroing::OutputZeroingDesign;
 use vs_design::dense::{inverse, to_nalgebra};
 use vs_design::expm::matrix_exponential;
 use vs_papers::paper_b::scenario::{
-    COMMAND_RANGE, DESIGN_SLOPE_UNCERTAINTY, MIMO_COMMAND_RANGE, PaperBConfig, SENSOR_NOMINAL,
+    COMMAND_RANGE, DESIGN_SLOPE_UNCERTAINTY, MIMO_COMMAND_RANGE, PaperBOptions, SENSOR_NOMINAL,
     Variation, mimo_design, mimo_loop, sensor_only_loop, siso_design, siso_loop, yaw_damper_loop,
 };
-use vs_sim::closed_loop::RunConfig;
+use vs_sim::closed_loop::RunOptions;
 use vs_sim::trace::Trace;
 
 /// Horizon of every run: long enough to reach and hold the band, short enough for the
@@ -245,11 +245,8 @@ fn report(name: &str, ch: &Channel, est: f64, states: f64) {
 }
 
 fn run_siso(actuator: bool, variation: Variation) {
-    let config = PaperBConfig::demonstration(variation);
-    let run = RunConfig {
-        horizon: HORIZON,
-        decimation: 1,
-    };
+    let config = PaperBOptions::demonstration(variation);
+    let run = RunOptions::new(HORIZON);
     let trace = if actuator {
         siso_loop(&config).unwrap().run(&run).unwrap()
     } else {
@@ -315,13 +312,10 @@ fn siso_actuator_and_sensor_hysteresis() {
 
 #[test]
 fn mimo_rudder_and_aileron() {
-    let config = PaperBConfig::demonstration(Variation::IntersectionsOnly);
+    let config = PaperBOptions::demonstration(Variation::IntersectionsOnly);
     let trace = mimo_loop(&config)
         .unwrap()
-        .run(&RunConfig {
-            horizon: HORIZON,
-            decimation: 1,
-        })
+        .run(&RunOptions::new(HORIZON))
         .unwrap();
     let design = mimo_design(&config).unwrap();
     let y1 = column(&trace, "xp2");
@@ -357,13 +351,10 @@ fn mimo_rudder_and_aileron() {
 
 #[test]
 fn contrast_yaw_damper() {
-    let config = PaperBConfig::demonstration(Variation::Perturbed);
+    let config = PaperBOptions::demonstration(Variation::Perturbed);
     let trace = yaw_damper_loop(&config)
         .unwrap()
-        .run(&RunConfig {
-            horizon: HORIZON,
-            decimation: 1,
-        })
+        .run(&RunOptions::new(HORIZON))
         .unwrap();
     let y = column(&trace, "xp2");
     let ch = channel(&trace, "ym1", &y, config.controller_period);

@@ -1,18 +1,13 @@
 //! The paper-A loop stepped without a trace visits the rows of its trace.
 
-use vs_papers::paper_a::scenario::{PaperAConfig, paper_a_loop};
-use vs_sim::closed_loop::RunConfig;
+use vs_papers::paper_a::scenario::{PaperAOptions, paper_a_loop};
+use vs_sim::closed_loop::RunOptions;
 
 #[test]
 fn stepped_states_are_the_rows_of_the_trace() {
-    let mut sim = paper_a_loop(&PaperAConfig::figure_3a().unwrap()).unwrap();
+    let mut sim = paper_a_loop(&PaperAOptions::figure_3a().unwrap()).unwrap();
     let horizon = 0.05;
-    let trace = sim
-        .run(&RunConfig {
-            horizon,
-            decimation: 1,
-        })
-        .unwrap();
+    let trace = sim.run(&RunOptions::new(horizon)).unwrap();
     let mut state = sim.start().unwrap();
     let columns: Vec<_> = (1..=5)
         .map(|i| trace.column(&format!("xp{i}")).unwrap().to_vec())

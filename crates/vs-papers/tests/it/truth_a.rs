@@ -2,10 +2,10 @@
 //! controller it settles to a reference step as the linear design plant does.
 
 use nalgebra::SVector;
-use vs_papers::paper_a::scenario::PaperAConfig;
+use vs_papers::paper_a::scenario::PaperAOptions;
 use vs_papers::paper_a::truth::{SPEED_PER_UNIT, TruthPlant, truth_loop};
 use vs_plant::block::ContinuousBlock;
-use vs_sim::closed_loop::RunConfig;
+use vs_sim::closed_loop::RunOptions;
 use vs_sim::metrics::settling_time;
 use vs_sim::signals::Signal;
 
@@ -24,19 +24,14 @@ fn equilibrium_is_at_rest_and_outputs_zero_deviation() {
 #[test]
 fn controller_settles_the_truth_model_to_a_reference_step() {
     let change = 0.2 * SPEED_PER_UNIT;
-    let config = PaperAConfig {
+    let config = PaperAOptions {
         model_input: Signal::constant(0.0).unwrap(),
         plant_reference: Signal::step(0.0, 0.0, change).unwrap(),
         f_bound: change,
-        ..PaperAConfig::figure_3a().unwrap()
+        ..PaperAOptions::figure_3a().unwrap()
     };
     let mut sim = truth_loop(&config, Signal::constant(0.0).unwrap()).unwrap();
-    let trace = sim
-        .run(&RunConfig {
-            horizon: 2.5,
-            decimation: 1,
-        })
-        .unwrap();
+    let trace = sim.run(&RunOptions::new(2.5)).unwrap();
     let t = trace.column("t").unwrap();
     let speed = trace.column("ym2").unwrap();
     // The integral state forces the load speed to the new reference; with the sliding motion

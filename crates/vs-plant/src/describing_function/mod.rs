@@ -17,4 +17,4 @@ pub use backlash::BacklashSine;
 pub use first_order::{
     BacklashOperatingPoint, FirstOrderFit, backlash_operating_point, first_order_fit,
 };
-pub use numerical::{FourierConfig, describing_function};
+pub use numerical::{FourierOptions, describing_function};

@@ -23,20 +23,24 @@ use crate::error::positive;
 
 /// Sampling options of [`describing_function`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct FourierConfig {
+pub struct FourierOptions {
     /// Samples per period N, a multiple of 4, at least 8. Default 4096.
     pub samples_per_period: usize,
     /// Periods discarded before the measured one, so that elements with memory reach their
     /// periodic steady state (one is enough for the play operator and the hysteresis from
     /// any initial state). Default 2.
     pub transient_periods: usize,
+    /// Reserved for options to come: build with `..Default::default()` or a constructor.
+    #[doc(hidden)]
+    pub non_exhaustive: vs_design::NonExhaustive,
 }
 
-impl Default for FourierConfig {
+impl Default for FourierOptions {
     fn default() -> Self {
         Self {
             samples_per_period: 4096,
             transient_periods: 2,
+            non_exhaustive: vs_design::NonExhaustive::default(),
         }
     }
 }
@@ -46,10 +50,10 @@ impl Default for FourierConfig {
 /// The element is reset first and left in its state at the end of the measured period.
 ///
 /// ```
-/// use vs_plant::describing_function::{FourierConfig, describing_function};
+/// use vs_plant::describing_function::{FourierOptions, describing_function};
 /// use vs_plant::nonlinear::Saturation;
 /// let mut sat = Saturation::new(-1.0, 1.0)?;
-/// let n = describing_function(&mut sat, 0.5, FourierConfig::default())?;
+/// let n = describing_function(&mut sat, 0.5, FourierOptions::default())?;
 /// assert!((n.re - 1.0).abs() < 1e-12 && n.im.abs() < 1e-12); // linear below the limit
 /// # Ok::<(), vs_plant::PlantError>(())
 /// ```
@@ -60,7 +64,7 @@ impl Default for FourierConfig {
 pub fn describing_function<E: ScalarElement + ?Sized>(
     element: &mut E,
     amplitude: f64,
-    config: FourierConfig,
+    config: FourierOptions,
 ) -> Result<Complex64, PlantError> {
     let amplitude = positive("M", amplitude)?;
     let n = config.samples_per_period;
@@ -114,9 +118,10 @@ mod tests {
         // 2Δθ/π each, so |ΔN| ≤ 2 · √2 · 2Δθ/(πM) = 8√2/(N M) ≈ 1.7e-4 for N = 2¹⁶.
         let (h, amplitude) = (0.3, 1.0);
         let mut relay = Relay::new(h, -h, 1.0, -1.0, false).unwrap();
-        let config = FourierConfig {
+        let config = FourierOptions {
             samples_per_period: 1 << 16,
             transient_periods: 1,
+            ..Default::default()
         };
         let n = describing_function(&mut relay, amplitude, config).unwrap();
         let r = h / amplitude;
@@ -128,9 +133,10 @@ mod tests {
     #[test]
     fn rejects_bad_config() {
         let mut relay = Relay::new(0.1, -0.1, 1.0, -1.0, false).unwrap();
-        let bad = FourierConfig {
+        let bad = FourierOptions {
             samples_per_period: 10,
             transient_periods: 1,
+            ..Default::default()
         };
         assert!(matches!(
             describing_function(&mut relay, 1.0, bad),
@@ -140,7 +146,7 @@ mod tests {
             })
         ));
         assert!(matches!(
-            describing_function(&mut relay, -1.0, FourierConfig::default()),
+            describing_function(&mut relay, -1.0, FourierOptions::default()),
             Err(PlantError::InvalidParameter { name: "M", .. })
         ));
     }

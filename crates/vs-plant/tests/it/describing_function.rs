@@ -7,7 +7,7 @@ use core::f64::consts::PI;
 use num_complex::Complex64;
 
 use vs_plant::describing_function::{
-    BacklashSine, FirstOrderFit, FourierConfig, backlash_operating_point, describing_function,
+    BacklashSine, FirstOrderFit, FourierOptions, backlash_operating_point, describing_function,
 };
 use vs_plant::nonlinear::{
     Backlash, DeadZone, Hysteresis, HysteresisCoefficients, HysteresisParams, Saturation,
@@ -15,10 +15,11 @@ use vs_plant::nonlinear::{
 
 const SAMPLES: usize = 1 << 14;
 
-pub(crate) fn config() -> FourierConfig {
-    FourierConfig {
+pub(crate) fn config() -> FourierOptions {
+    FourierOptions {
         samples_per_period: SAMPLES,
         transient_periods: 1,
+        ..Default::default()
     }
 }
 

@@ -6,7 +6,7 @@
 use nalgebra::SVector;
 use vs_control::{Controller, LoopMeasurement};
 
-use super::{ClosedLoop, RunConfig};
+use super::ClosedLoop;
 use crate::SimError;
 use crate::elements::ElementBank;
 use crate::propagator::Propagator;
@@ -18,7 +18,8 @@ use crate::trace::Trace;
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub struct RunOptions {
-    /// The final time T (as [`RunConfig::horizon`]).
+    /// The final time T; the run covers the grid `0, h, …, ⌈T/h⌉ h` (the last point is the
+    /// first grid time at or after T, within [`PERIOD_TOLERANCE`](super::PERIOD_TOLERANCE) steps).
     pub horizon: f64,
     /// Record every `decimation`-th grid point (default 1: all of them).
     pub decimation: usize,
@@ -26,7 +27,7 @@ pub struct RunOptions {
 
 impl RunOptions {
     /// A run over `horizon` seconds recording every grid point.
-    pub fn new(horizon: f64) -> Self {
+    pub const fn new(horizon: f64) -> Self {
         Self {
             horizon,
             decimation: 1,
@@ -34,27 +35,9 @@ impl RunOptions {
     }
 
     /// Records every `decimation`-th grid point instead.
-    pub fn with_decimation(mut self, decimation: usize) -> Self {
+    pub const fn with_decimation(mut self, decimation: usize) -> Self {
         self.decimation = decimation;
         self
-    }
-}
-
-impl From<RunOptions> for RunConfig {
-    fn from(options: RunOptions) -> Self {
-        Self {
-            horizon: options.horizon,
-            decimation: options.decimation,
-        }
-    }
-}
-
-impl From<RunConfig> for RunOptions {
-    fn from(config: RunConfig) -> Self {
-        Self {
-            horizon: config.horizon,
-            decimation: config.decimation,
-        }
     }
 }
 
@@ -314,25 +297,7 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
         Sensor: ElementBank<P>,
         Ctrl: Controller<Measurement = LoopMeasurement<NM, P, R>, Output = SVector<f64, M>>,
     {
-        let trace = self.run(&RunConfig::from(*options))?;
+        let trace = self.run(options)?;
         RunResult::from_trace(&trace)
-    }
-
-    /// Runs the loop as [`ClosedLoop::run`] does, with [`RunOptions`].
-    ///
-    /// # Errors
-    /// As [`ClosedLoop::run`].
-    pub fn run_with<const M: usize, const P: usize>(
-        &mut self,
-        options: &RunOptions,
-    ) -> Result<Trace, SimError>
-    where
-        Plant: Propagator<NP, M, P>,
-        Model: Propagator<NM, R, NM>,
-        Actuator: ElementBank<M>,
-        Sensor: ElementBank<P>,
-        Ctrl: Controller<Measurement = LoopMeasurement<NM, P, R>, Output = SVector<f64, M>>,
-    {
-        self.run(&RunConfig::from(*options))
     }
 }

@@ -75,6 +75,9 @@ pub struct CampaignOptions {
     pub threads: Option<usize>,
     /// Progress display.
     pub progress: Progress,
+    /// Reserved for options to come: build with `..Default::default()` or a constructor.
+    #[doc(hidden)]
+    pub non_exhaustive: vs_design::NonExhaustive,
 }
 
 impl CampaignOptions {
@@ -86,6 +89,7 @@ impl CampaignOptions {
             seed,
             threads: None,
             progress: Progress::Auto,
+            non_exhaustive: vs_design::NonExhaustive::default(),
         }
     }
 }

@@ -4,7 +4,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use vs_sim::closed_loop::RunConfig;
+use vs_sim::closed_loop::RunOptions;
 
 use crate::common::unit_sign_loop;
 
@@ -42,10 +42,7 @@ static COUNTING: Counting = Counting;
 fn allocations_of_run(horizon: f64) -> usize {
     let h = 1e-3;
     let mut sim = unit_sign_loop(h, 1e-2);
-    let config = RunConfig {
-        horizon,
-        decimation: 1,
-    };
+    let config = RunOptions::new(horizon);
     let before = ALLOCATIONS.with(Cell::get);
     let trace = sim.run(&config).unwrap();
     let after = ALLOCATIONS.with(Cell::get);

@@ -8,7 +8,7 @@ use vs_control::{Controller, LoopMeasurement};
 use vs_plant::block::{FnBlock, ScalarElement};
 use vs_plant::nonlinear::{Backlash, DeadZone, Saturation};
 use vs_sim::adapters::{FnController, FnControllerWithDiagnostics};
-use vs_sim::closed_loop::{ClosedLoop, RunConfig, RunOptions, RunResult};
+use vs_sim::closed_loop::{ClosedLoop, RunOptions, RunResult};
 use vs_sim::elements::Passthrough;
 use vs_sim::integrator::Integrator;
 use vs_sim::propagator::{ExactZoh, ExplicitBlock, NoBlock, Propagator};
@@ -16,10 +16,7 @@ use vs_sim::signals::{Interpolation, LoadDisturbance, Signal};
 
 use crate::common::{double_integrator, linear, unit_sign_law, unit_sign_loop};
 
-const RUN: RunConfig = RunConfig {
-    horizon: 2.0,
-    decimation: 1,
-};
+const RUN: RunOptions = RunOptions::new(2.0);
 
 #[test]
 fn builder_gives_the_literal_loop_bit_for_bit() {
@@ -207,7 +204,7 @@ fn run_result_holds_the_trace_columns() {
         controller: Follower { s: 0.0 },
     };
     let options = RunOptions::new(1.0).with_decimation(7);
-    let trace = sim.run(&RunConfig::from(options)).unwrap();
+    let trace = sim.run(&options).unwrap();
     let result = sim.run_result(&options).unwrap();
     assert_eq!(result.len(), trace.len());
     // Each typed channel against the trace column of the same name.

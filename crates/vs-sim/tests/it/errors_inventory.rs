@@ -9,7 +9,7 @@ use vs_sim::closed_loop::ClosedLoop;
 use vs_sim::elements::Passthrough;
 use vs_sim::integrator::{Integrator, check_stability};
 use vs_sim::metrics::{
-    SlidingMetricsConfig, settling_time, settling_time_relative, sliding_metrics,
+    SlidingMetricsOptions, settling_time, settling_time_relative, sliding_metrics,
 };
 use vs_sim::monte_carlo::Summary;
 use vs_sim::propagator::{ExactZoh, ExplicitBlock, NoBlock, ParameterChange};
@@ -56,24 +56,13 @@ fn signals() {
 fn metrics() {
     let t = [0.0, 1.0, 2.0];
     let ok = [1.0, 0.5, 0.0];
-    let config = SlidingMetricsConfig {
-        band: 0.1,
-        window: 0.0,
-    };
+    let config = SlidingMetricsOptions::new(0.1, 0.0);
     assert_eq!(
         parameter_of(sliding_metrics(&t, &ok, &ok, &config)),
         "window"
     );
     assert!(matches!(
-        sliding_metrics(
-            &t,
-            &ok,
-            &[0.0; 2],
-            &SlidingMetricsConfig {
-                band: 0.1,
-                window: 1.0
-            }
-        ),
+        sliding_metrics(&t, &ok, &[0.0; 2], &SlidingMetricsOptions::new(0.1, 1.0)),
         Err(SimError::LengthMismatch {
             what: "samples and times",
             expected: 3,

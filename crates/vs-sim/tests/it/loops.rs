@@ -4,9 +4,9 @@
 use nalgebra::SVector;
 use vs_control::{Controller, LoopMeasurement};
 use vs_plant::block::ScalarElement;
-use vs_sim::closed_loop::{ClosedLoop, RunConfig};
+use vs_sim::closed_loop::{ClosedLoop, RunOptions};
 use vs_sim::elements::Passthrough;
-use vs_sim::metrics::{SlidingMetricsConfig, sliding_metrics, tracking_metrics};
+use vs_sim::metrics::{SlidingMetricsOptions, sliding_metrics, tracking_metrics};
 use vs_sim::propagator::{ExactZoh, NoBlock};
 use vs_sim::signals::{LoadDisturbance, Signal};
 
@@ -46,12 +46,7 @@ fn double_integrator_sliding_mode_reaching_time_band_and_switching() {
     // reaching (and |x2| only decreases while sliding), so |s| stays below √3 T_c.
     let (c, k, x10, period, h) = (1.0, 1.0, 1.0, 0.01, 0.001);
     let mut sim = sign_loop(c, k, x10, period, h);
-    let trace = sim
-        .run(&RunConfig {
-            horizon: 8.0,
-            decimation: 1,
-        })
-        .unwrap();
+    let trace = sim.run(&RunOptions::new(8.0)).unwrap();
     let t = trace.column("t").unwrap();
     let x1 = trace.column("xp1").unwrap();
     let x2 = trace.column("xp2").unwrap();
@@ -60,7 +55,7 @@ fn double_integrator_sliding_mode_reaching_time_band_and_switching() {
     let s: Vec<f64> = x1.iter().zip(x2).map(|(a, b)| c * a + b).collect();
     let t_r = (-k + (k * k + 2.0 * c * c * k * x10).sqrt()) / (c * k);
     let band = 3.0_f64.sqrt() * period;
-    let m = sliding_metrics(t, &s, u, &SlidingMetricsConfig { band, window: 0.2 }).unwrap();
+    let m = sliding_metrics(t, &s, u, &SlidingMetricsOptions::new(band, 0.2)).unwrap();
     let reaching = m.reaching_time.unwrap();
     eprintln!(
         "double integrator: t_r (continuous) {t_r:.5}, reaching {reaching:.4}, band {:.5} (bound {band:.5}), switching {:.2} Hz, HF RMS {:.3}",
@@ -172,12 +167,7 @@ fn model_following_loop_reaches_in_hand_computed_time_under_disturbance() {
         sensor: Passthrough,
         controller: ModelFollowing { k, period, s: 0.0 },
     };
-    let trace = sim
-        .run(&RunConfig {
-            horizon: 2.0,
-            decimation: 1,
-        })
-        .unwrap();
+    let trace = sim.run(&RunOptions::new(2.0)).unwrap();
     let t = trace.column("t").unwrap();
     let xm = trace.column("xm1").unwrap();
     let xp = trace.column("xp1").unwrap();
@@ -187,7 +177,7 @@ fn model_following_loop_reaches_in_hand_computed_time_under_disturbance() {
         t,
         &e,
         trace.column("u1").unwrap(),
-        &SlidingMetricsConfig { band, window: 0.05 },
+        &SlidingMetricsOptions::new(band, 0.05),
     )
     .unwrap();
     let reaching = m.reaching_time.unwrap();
@@ -298,12 +288,7 @@ fn output_feedback_loop_with_actuator_backlash_and_sensor_gain() {
         }],
         controller: OutputRelay { k: 1.0, period },
     };
-    let trace = sim
-        .run(&RunConfig {
-            horizon: 3.0,
-            decimation: 10,
-        })
-        .unwrap();
+    let trace = sim.run(&RunOptions::new(3.0).with_decimation(10)).unwrap();
     // 3000 steps → 3001 grid points, every 10th recorded.
     assert_eq!(sim.sensor[0].steps, 3001);
     assert_eq!(trace.len(), 301);
@@ -313,16 +298,7 @@ fn output_feedback_loop_with_actuator_backlash_and_sensor_gain() {
     assert!((ym[5] - 2.0 * y[5]).abs() < 1e-15);
     let u = trace.column("u1").unwrap();
     assert!((u[1] + 0.75).abs() < 1e-15);
-    let m = sliding_metrics(
-        t,
-        y,
-        u,
-        &SlidingMetricsConfig {
-            band: 0.02,
-            window: 0.1,
-        },
-    )
-    .unwrap();
+    let m = sliding_metrics(t, y, u, &SlidingMetricsOptions::new(0.02, 0.1)).unwrap();
     // y = 1 − 0.75 t ≤ 0.02 from t = 0.98 / 0.75 ≈ 1.3067, on the recorded grid of 0.01.
     let reaching = m.reaching_time.unwrap();
     assert!((reaching - 0.98 / 0.75).abs() <= 0.01, "{reaching}");
@@ -335,12 +311,7 @@ fn output_feedback_loop_with_actuator_backlash_and_sensor_gain() {
 #[test]
 fn trace_csv_parses_back_to_the_recorded_values() {
     let mut sim = sign_loop(1.0, 1.0, 1.0, 0.01, 0.001);
-    let trace = sim
-        .run(&RunConfig {
-            horizon: 0.5,
-            decimation: 5,
-        })
-        .unwrap();
+    let trace = sim.run(&RunOptions::new(0.5).with_decimation(5)).unwrap();
     let mut buffer = Vec::new();
     trace.write_csv(&mut buffer).unwrap();
     let text = String::from_utf8(buffer).unwrap();
@@ -398,12 +369,7 @@ fn nonlinear_plant_integrated_by_rk4_inside_the_loop() {
         sensor: Passthrough,
         controller: OutputRelay { k: 0.0, period: h },
     };
-    let trace = sim
-        .run(&RunConfig {
-            horizon: 2.0,
-            decimation: 100,
-        })
-        .unwrap();
+    let trace = sim.run(&RunOptions::new(2.0).with_decimation(100)).unwrap();
     let t = trace.column("t").unwrap();
     let x = trace.column("xp1").unwrap();
     let worst = t

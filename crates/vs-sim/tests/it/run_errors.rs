@@ -3,18 +3,15 @@
 use nalgebra::SVector;
 use vs_control::{Controller, LoopMeasurement};
 use vs_sim::SimError;
-use vs_sim::closed_loop::{ClosedLoop, RunConfig};
+use vs_sim::closed_loop::{ClosedLoop, RunOptions};
 use vs_sim::elements::Passthrough;
 use vs_sim::integrator::Integrator;
 use vs_sim::propagator::{ExactZoh, ExplicitBlock, NoBlock};
 
 use crate::common::{linear, unit_sign_law, unit_sign_loop};
 
-fn config(horizon: f64) -> RunConfig {
-    RunConfig {
-        horizon,
-        decimation: 1,
-    }
+fn config(horizon: f64) -> RunOptions {
+    RunOptions::new(horizon)
 }
 
 #[test]
@@ -36,10 +33,7 @@ fn controller_period_must_be_a_multiple_of_the_step() {
         })
     ));
     assert!(matches!(
-        sim.run(&RunConfig {
-            horizon: 1.0,
-            decimation: 0
-        }),
+        sim.run(&RunOptions::new(1.0).with_decimation(0)),
         Err(SimError::InvalidParameter {
             name: "decimation",
             ..

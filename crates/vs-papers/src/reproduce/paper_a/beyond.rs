@@ -2,11 +2,11 @@
 //! backlash, load-torque steps), and the chattering and tracking error against the boundary
 //! layer width and the controller sample period.
 
-use crate::paper_a::scenario::{PaperAConfig, paper_a_loop};
+use crate::paper_a::scenario::{PaperAOptions, paper_a_loop};
 use crate::paper_a::truth::{SPEED_PER_UNIT, TruthPlant, truth_loop};
 use vs_control::model_following::SwitchingFunction;
-use vs_sim::closed_loop::RunConfig;
-use vs_sim::metrics::{SlidingMetricsConfig, settling_time, sliding_metrics};
+use vs_sim::closed_loop::RunOptions;
+use vs_sim::metrics::{SlidingMetricsOptions, settling_time, sliding_metrics};
 use vs_sim::signals::Signal;
 
 use super::simulation::{RunResult, metrics};
@@ -44,11 +44,11 @@ pub fn truth_model(ctx: &mut Context) -> Result<(), String> {
     let plant = TruthPlant::paper_a().map_err(e)?;
     let tau0 = plant.equilibrium().inputs[2];
     let torque_step = 0.1 * tau0;
-    let config = PaperAConfig {
+    let config = PaperAOptions {
         model_input: Signal::constant(0.0).map_err(e)?,
         plant_reference: Signal::step(0.0, 0.0, change).map_err(e)?,
         f_bound: change,
-        ..PaperAConfig::figure_3a().map_err(e)?
+        ..PaperAOptions::figure_3a().map_err(e)?
     };
     let torque = Signal::step_sequence(0.0, &[(2.0, torque_step), (3.0, 0.0)]).map_err(e)?;
     let mut rows = Vec::new();
@@ -61,18 +61,10 @@ pub fn truth_model(ctx: &mut Context) -> Result<(), String> {
     ] {
         let trace = if truth {
             let mut sim = truth_loop(&config, torque.clone()).map_err(e)?;
-            sim.run(&RunConfig {
-                horizon,
-                decimation: 1,
-            })
-            .map_err(e)?
+            sim.run(&RunOptions::new(horizon)).map_err(e)?
         } else {
             let mut sim = paper_a_loop(&config).map_err(e)?;
-            sim.run(&RunConfig {
-                horizon,
-                decimation: 1,
-            })
-            .map_err(e)?
+            sim.run(&RunOptions::new(horizon)).map_err(e)?
         };
         let t = trace.column("t").map_err(e)?;
         let xp2 = trace.column("ym2").map_err(e)?;
@@ -225,13 +217,13 @@ pub fn sweeps(ctx: &mut Context) -> Result<(), String> {
     } else {
         &[1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3]
     };
-    let base = PaperAConfig::figure_3a().map_err(e)?;
+    let base = PaperAOptions::figure_3a().map_err(e)?;
     let mut width_rows = Vec::new();
     let mut band_pts = Vec::new();
     let mut hf_pts = Vec::new();
     let mut err_pts = Vec::new();
     for &w in widths {
-        let config = PaperAConfig {
+        let config = PaperAOptions {
             switching: if w == 0.0 {
                 SwitchingFunction::Sign
             } else {
@@ -275,7 +267,7 @@ pub fn sweeps(ctx: &mut Context) -> Result<(), String> {
     let mut phf = Vec::new();
     let mut perr = Vec::new();
     for &p in periods {
-        let config = PaperAConfig {
+        let config = PaperAOptions {
             controller_period: p,
             ..base.clone()
         };
@@ -376,17 +368,12 @@ pub fn sweeps(ctx: &mut Context) -> Result<(), String> {
     let mut first_ratio = None;
     let mut last_ratio = None;
     for &eta in etas {
-        let config = PaperAConfig {
+        let config = PaperAOptions {
             eta,
             ..base.clone()
         };
         let mut sim = paper_a_loop(&config).map_err(e)?;
-        let trace = sim
-            .run(&RunConfig {
-                horizon,
-                decimation: 1,
-            })
-            .map_err(e)?;
+        let trace = sim.run(&RunOptions::new(horizon)).map_err(e)?;
         let k = trace.column("k").map_err(e)?;
         let k_max = k.iter().copied().fold(0.0, f64::max);
         let (band, hf, rms) = chatter(&config, horizon)?;
@@ -439,14 +426,9 @@ pub fn sweeps(ctx: &mut Context) -> Result<(), String> {
     Ok(())
 }
 
-fn chatter(config: &PaperAConfig, horizon: f64) -> Result<(f64, f64, f64), String> {
+fn chatter(config: &PaperAOptions, horizon: f64) -> Result<(f64, f64, f64), String> {
     let mut sim = paper_a_loop(config).map_err(e)?;
-    let trace = sim
-        .run(&RunConfig {
-            horizon,
-            decimation: 1,
-        })
-        .map_err(e)?;
+    let trace = sim.run(&RunOptions::new(horizon)).map_err(e)?;
     let t = trace.column("t").map_err(e)?;
     let start = t.iter().position(|&x| x >= 0.1).unwrap_or(0);
     let s = trace.column("S1").map_err(e)?;
@@ -455,10 +437,7 @@ fn chatter(config: &PaperAConfig, horizon: f64) -> Result<(f64, f64, f64), Strin
         &t[start..],
         &s[start..],
         &u[start..],
-        &SlidingMetricsConfig {
-            band: f64::MAX,
-            window: 0.01,
-        },
+        &SlidingMetricsOptions::new(f64::MAX, 0.01),
     )
     .map_err(e)?;
     let r = metrics(trace, config.controller_period)?;

@@ -2,8 +2,8 @@
 //! design bounds, started off the surface, with the distributions of reaching time and
 //! tracking error.
 
-use crate::paper_a::scenario::{PaperAConfig, paper_a_loop, printed_plant};
-use vs_sim::closed_loop::RunConfig;
+use crate::paper_a::scenario::{PaperAOptions, paper_a_loop, printed_plant};
+use vs_sim::closed_loop::RunOptions;
 use vs_sim::monte_carlo::{CampaignOptions, ParameterBounds, Progress, run_campaign};
 
 use super::simulation::metrics;
@@ -32,7 +32,7 @@ pub fn section(ctx: &mut Context) -> Result<(), String> {
     let runs = if ctx.quick { 200 } else { 1000 };
     let horizon = 2.0;
     let seed = 20_240_601;
-    let base = PaperAConfig::figure_3a().map_err(e)?;
+    let base = PaperAOptions::figure_3a().map_err(e)?;
     let (ap, bp) = printed_plant();
     // One parameter per nonzero entry: a multiplicative factor within the design bounds.
     let mut names: Vec<(String, f64, f64)> = Vec::new();
@@ -66,7 +66,7 @@ pub fn section(ctx: &mut Context) -> Result<(), String> {
             a[(i, j)] *= p[k];
         }
         let b = bp * p[n_entries];
-        let config = PaperAConfig {
+        let config = PaperAOptions {
             true_plant: Some((a, b)),
             ..base.clone()
         };
@@ -74,12 +74,7 @@ pub fn section(ctx: &mut Context) -> Result<(), String> {
         // Start the plant 0.1 above the model in both speeds, so there is a reaching phase.
         sim.plant_initial[1] = initial_offset;
         sim.plant_initial[2] = initial_offset;
-        let trace = sim
-            .run(&RunConfig {
-                horizon,
-                decimation: 1,
-            })
-            .map_err(e)?;
+        let trace = sim.run(&RunOptions::new(horizon)).map_err(e)?;
         let r = metrics(trace, config.controller_period)?;
         Ok(RunMetrics {
             reaching: r.reaching,

@@ -5,7 +5,7 @@
 use crate::paper_a::printed::PAPER_A_AP;
 use num_complex::Complex64;
 use vs_plant::describing_function::{
-    BacklashSine, FirstOrderFit, FourierConfig, backlash_operating_point, describing_function,
+    BacklashSine, FirstOrderFit, FourierOptions, backlash_operating_point, describing_function,
 };
 use vs_plant::nonlinear::Backlash;
 
@@ -56,7 +56,7 @@ pub fn section(ctx: &mut Context) -> Result<(), String> {
     }
     // The Fourier integral of the simulated play operator at a few amplitudes (independent
     // of the closed form).
-    let config = FourierConfig::default();
+    let config = FourierOptions::default();
     let mut worst = 0.0_f64;
     for &ratio in &[1.05, 1.2, 1.5, 2.0, 3.0, 5.0, 10.0, 20.0] {
         let mut element = Backlash::new(d, slope, 0.0, 0.0).map_err(e)?;

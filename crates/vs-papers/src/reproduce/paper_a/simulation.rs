@@ -2,11 +2,11 @@
 //! steps of the plant's speed reference), with the computed and the printed switching
 //! vector, and the open loop for contrast.
 
-use crate::paper_a::scenario::{PaperAConfig, SurfaceChoice, paper_a_loop, switching_vector};
+use crate::paper_a::scenario::{PaperAOptions, SurfaceChoice, paper_a_loop, switching_vector};
 use nalgebra::SVector;
 use vs_control::{Controller, LoopMeasurement};
-use vs_sim::closed_loop::{ClosedLoop, RunConfig};
-use vs_sim::metrics::{SlidingMetricsConfig, settling_time, sliding_metrics, tracking_metrics};
+use vs_sim::closed_loop::{ClosedLoop, RunOptions};
+use vs_sim::metrics::{SlidingMetricsOptions, settling_time, sliding_metrics, tracking_metrics};
 use vs_sim::trace::Trace;
 
 use crate::reproduce::Context;
@@ -56,14 +56,9 @@ pub struct RunResult {
 }
 
 /// Runs a configuration of the paper-A loop and computes its metrics.
-pub fn run_config(config: &PaperAConfig, horizon: f64) -> Result<RunResult, String> {
+pub fn run_config(config: &PaperAOptions, horizon: f64) -> Result<RunResult, String> {
     let mut sim = paper_a_loop(config).map_err(e)?;
-    let trace = sim
-        .run(&RunConfig {
-            horizon,
-            decimation: 1,
-        })
-        .map_err(e)?;
+    let trace = sim.run(&RunOptions::new(horizon)).map_err(e)?;
     metrics(trace, config.controller_period)
 }
 
@@ -77,16 +72,7 @@ pub fn metrics(trace: Trace, period: f64) -> Result<RunResult, String> {
     let xp2 = trace.column("ym2").map_err(e)?;
     let gain_max = k.iter().copied().fold(0.0, f64::max);
     let band_limit = 2.0 * gain_max * period;
-    let m = sliding_metrics(
-        t,
-        s,
-        u,
-        &SlidingMetricsConfig {
-            band: band_limit,
-            window: 0.01,
-        },
-    )
-    .map_err(e)?;
+    let m = sliding_metrics(t, s, u, &SlidingMetricsOptions::new(band_limit, 0.01)).map_err(e)?;
     let err: Vec<f64> = xm2.iter().zip(xp2).map(|(a, b)| a - b).collect();
     let tracking = tracking_metrics(t, &err).map_err(e)?;
     Ok(RunResult {
@@ -102,7 +88,7 @@ pub fn metrics(trace: Trace, period: f64) -> Result<RunResult, String> {
     })
 }
 
-fn open_loop(config: &PaperAConfig, horizon: f64) -> Result<Trace, String> {
+fn open_loop(config: &PaperAOptions, horizon: f64) -> Result<Trace, String> {
     let l = paper_a_loop(config).map_err(e)?;
     let mut sim = ClosedLoop {
         plant: l.plant,
@@ -118,11 +104,7 @@ fn open_loop(config: &PaperAConfig, horizon: f64) -> Result<Trace, String> {
             period: config.controller_period,
         },
     };
-    sim.run(&RunConfig {
-        horizon,
-        decimation: 1,
-    })
-    .map_err(e)
+    sim.run(&RunOptions::new(horizon)).map_err(e)
 }
 
 fn series(trace: &Trace, x: &str, y: &str, label: &str, colour: usize) -> Result<Series, String> {
@@ -225,7 +207,7 @@ pub fn section_6(ctx: &mut Context) -> Result<(), String> {
     let horizon = if ctx.quick { 1.0 } else { 2.0 };
     ctx.report
         .heading(3, "A.4 Simulations of section 6 (Fig. 3a and 3b)");
-    let base = PaperAConfig::figure_3a().map_err(e)?;
+    let base = PaperAOptions::figure_3a().map_err(e)?;
     let c_computed = switching_vector(SurfaceChoice::Computed).map_err(e)?;
     ctx.report.para(&format!(
         "Set-up (the figures themselves are missing from the paper; these are documented \
@@ -257,13 +239,13 @@ pub fn section_6(ctx: &mut Context) -> Result<(), String> {
         ("fig3b_minus", "Fig. 3b: F = −0.2 p.u.", Some(-0.2)),
     ] {
         let config = match make {
-            None => PaperAConfig::figure_3a(),
-            Some(change) => PaperAConfig::figure_3b(change),
+            None => PaperAOptions::figure_3a(),
+            Some(change) => PaperAOptions::figure_3b(change),
         }
         .map_err(e)?;
         let computed = run_config(&config, horizon)?;
         let printed = run_config(
-            &PaperAConfig {
+            &PaperAOptions {
                 surface: SurfaceChoice::Printed,
                 ..config.clone()
             },
