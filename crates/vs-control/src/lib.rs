@@ -1,36 +1,28 @@
-//! Sliding-mode controllers for any linear plant, and the two published laws the project
-//! reproduces.
+//! Sliding-mode controllers for any linear plant, built from composable parts, and two
+//! established laws (model following, output zeroing through hysteresis) expressed with them.
 //!
 //! A sliding-mode regulator for a mass-spring-damper `m ẍ + c ẋ + k x = u` (m = 1 kg,
-//! c = 0.4 N s/m, k = 4 N/m), sliding pole −3, constant-rate reaching η = 2, from x = 1 m:
+//! c = 0.4 N s/m, k = 4 N/m), sliding pole −3 given as a plain real, constant-rate reaching
+//! η = 2, from x = 1 m, simulated with vs-sim's loop builder:
 //!
 //! ```
-//! use nalgebra::{SVector, Vector2};
+//! use vs_control::nalgebra::SVector;
 //! use vs_control::sliding_mode::{ReachingLaw, SlidingModeOptions, SlidingModeRegulator, SwitchingMatrix};
 //! use vs_design::{StateSpace, dense::from_rows};
 //! use vs_sim::closed_loop::{ClosedLoop, RunOptions};
-//! use vs_sim::elements::Passthrough;
-//! use vs_sim::propagator::{ExactZoh, NoBlock};
 //!
 //! let plant = StateSpace::from_pair(
 //!     from_rows("A", &[&[0.0, 1.0], &[-4.0, -0.4]])?,
 //!     from_rows("B", &[&[0.0], &[1.0]])?,
 //! )?;
-//! let surface = SwitchingMatrix::from_real_poles(&plant, &[-3.0])?;
+//! let surface = SwitchingMatrix::from_poles(&plant, &[-3.0], &Default::default())?;
 //! let options = SlidingModeOptions::new(1e-3, ReachingLaw::constant_rate(2.0)?);
+//! // Two states, one input: the run-time law is fixed-size.
+//! let regulator: SlidingModeRegulator<2, 1> = SlidingModeRegulator::new(&plant, &surface, &options)?;
 //! let h = 1e-3;
-//! let mut sim = ClosedLoop {
-//!     plant: ExactZoh::<2, 1, 2>::from_state_space("mass-spring-damper", &plant.with_output(
-//!         faer::Mat::identity(2, 2), faer::Mat::zeros(2, 1))?, h)?,
-//!     plant_initial: Vector2::new(1.0, 0.0),
-//!     model: NoBlock::new(h)?,
-//!     model_initial: SVector::zeros(),
-//!     reference: [],
-//!     disturbances: Vec::new(),
-//!     actuator: Passthrough,
-//!     sensor: Passthrough,
-//!     controller: SlidingModeRegulator::new(&plant, &surface, &options)?,
-//! };
+//! let mut sim = ClosedLoop::builder_from_state_space(&plant, h, regulator)?
+//!     .initial_state(SVector::from([1.0, 0.0]))
+//!     .build()?;
 //! let trace = sim.run(&RunOptions::new(4.0))?;
 //! // |S(0)| / η bounds the reaching time; then x decays as e^{−3 t}.
 //! let s = trace.column("S1")?;
@@ -45,11 +37,14 @@
 //!   functions, reaching laws, equivalent control, the gain from stated bounds) and the
 //!   regulator and tracker built from them, for any (A, B) with m ≥ 1 inputs.
 //! - [`controller`]: the [`Controller`] trait that the simulator's sampled loop calls, and the
-//!   [`LoopMeasurement`] it hands over.
-//! - [`model_following`]: paper A's VSMFC (design and run-time law).
-//! - [`output_zeroing`]: paper B's reduced-order observer and the laws of Theorems 4.1, 5.1
-//!   and 5.2.
+//!   [`LoopMeasurement`] it hands over; [`adapters`]: a controller from a closure.
+//! - [`model_following`]: variable-structure model following of a reference model under
+//!   bounded matched uncertainty (Erzberger's conditions, a switching surface on the
+//!   model-following error; Young 1978, Zinober et al.).
+//! - [`output_zeroing`]: observer-based output zeroing of square MIMO plants through uncertain
+//!   actuator and sensor hysteresis (Parlangeli and Corradini, IEEE TAC 2005).
 
+pub mod adapters;
 pub mod controller;
 mod error;
 pub mod model_following;
@@ -58,3 +53,4 @@ pub mod sliding_mode;
 
 pub use controller::{Controller, LoopMeasurement};
 pub use error::ControlError;
+pub use nalgebra;

@@ -54,7 +54,8 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-pub mod adapters;
+/// Controllers from closures (defined in vs-control, beside the trait).
+pub use vs_control::adapters;
 pub mod closed_loop;
 pub mod elements;
 mod error;

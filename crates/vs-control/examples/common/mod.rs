@@ -128,7 +128,7 @@ pub(crate) fn cart_pole_model() -> Result<StateSpace, Box<dyn Error>> {
 pub(crate) fn cart_pole() -> Result<ExampleRun, Box<dyn Error>> {
     let sys = cart_pole_model()?;
     let (h, sample_period, horizon) = (2.5e-4, 1e-3, 5.0);
-    let surface = SwitchingMatrix::from_real_poles(&sys, &[-2.0, -3.0, -4.0])?;
+    let surface = SwitchingMatrix::from_poles(&sys, &[-2.0, -3.0, -4.0], &Default::default())?;
     let direction = sys.b().to_owned();
     let uncertainty = MatchedUncertainty::from_disturbance(&sys, direction.as_ref(), 1.5)?;
     let x0 = Vector4::new(0.0, 0.0, 0.2, 0.0);
@@ -186,7 +186,7 @@ pub(crate) fn mimo_regulator() -> Result<ExampleRun, Box<dyn Error>> {
         ])
         .build()?;
     let (h, sample_period, horizon) = (1e-3, 1e-2, 10.0);
-    let surface = SwitchingMatrix::from_real_poles(&sys, &[-1.0, -1.5])?;
+    let surface = SwitchingMatrix::from_poles(&sys, &[-1.0, -1.5], &Default::default())?;
     let options = SlidingModeOptions::new(sample_period, ReachingLaw::constant_rate(0.05)?)
         .with_switching(SwitchingFunction::unit_vector(0.0)?);
     let design = design_regulator(&sys, &surface, &options)?;
@@ -237,7 +237,7 @@ pub(crate) fn tracking() -> Result<ExampleRun, Box<dyn Error>> {
         from_rows("B_r", &[&[0.0], &[wn * wn]])?,
     )?;
     let (h, sample_period, horizon) = (2.5e-4, 1e-3, 5.0);
-    let surface = IntegralSurfaceDesign::from_real_poles(&sys, &[-10.0, -12.0])?;
+    let surface = IntegralSurfaceDesign::from_poles(&sys, &[-10.0, -12.0], &Default::default())?;
     let direction = sys.b().to_owned();
     let uncertainty = MatchedUncertainty::from_disturbance(&sys, direction.as_ref(), 0.6)?;
     let options = SlidingModeOptions::new(sample_period, ReachingLaw::constant_rate(0.2)?)

@@ -26,7 +26,7 @@ use nalgebra::{SMatrix, SVector};
 use vs_design::dense::to_static;
 use vs_design::expm::zoh_discretise;
 use vs_design::placement::{PlacementOptions, place_poles};
-use vs_design::{Complex64, StateSpace};
+use vs_design::{PoleSet, StateSpace};
 
 use super::gain::pseudo_inverse;
 use super::numerics::{check_matrix, input_gain_inverse, positive, spectral_norm};
@@ -85,20 +85,11 @@ impl IntegralSurfaceDesign {
     /// The placement's errors (as `Design(…)`), then as [`IntegralSurfaceDesign::new`].
     pub fn from_poles(
         plant: &StateSpace,
-        poles: &[Complex64],
+        poles: &(impl PoleSet + ?Sized),
         options: &PlacementOptions,
     ) -> Result<Self, ControlError> {
         let placement = place_poles(plant.a(), plant.b(), poles, options)?;
         Self::new(plant, placement.gain(), None)
-    }
-
-    /// As [`IntegralSurfaceDesign::from_poles`] for real poles and default placement options.
-    ///
-    /// # Errors
-    /// As [`IntegralSurfaceDesign::from_poles`].
-    pub fn from_real_poles(plant: &StateSpace, poles: &[f64]) -> Result<Self, ControlError> {
-        let poles: Vec<Complex64> = poles.iter().map(|&p| Complex64::new(p, 0.0)).collect();
-        Self::from_poles(plant, &poles, &PlacementOptions::default())
     }
 
     /// The projection G (m×n).
@@ -194,7 +185,8 @@ mod tests {
             from_rows("B", &[&[0.0], &[2.0]]).unwrap(),
         )
         .unwrap();
-        let design = IntegralSurfaceDesign::from_real_poles(&sys, &[-2.0, -3.0]).unwrap();
+        let design =
+            IntegralSurfaceDesign::from_poles(&sys, &[-2.0, -3.0], &Default::default()).unwrap();
         let h = 0.01;
         let mut surface = design.surface::<1, 2>(h).unwrap();
         let (phi, gamma) = (surface.phi, surface.gamma);

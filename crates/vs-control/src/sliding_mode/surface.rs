@@ -12,7 +12,7 @@ use nalgebra::{SMatrix, SVector};
 use vs_design::dense::{from_static, to_static};
 use vs_design::sliding::{SlidingAnalysis, sliding_mode_analysis};
 use vs_design::switching_surface::{SwitchingSurfaceOptions, design_switching_surface};
-use vs_design::{Complex64, StateSpace};
+use vs_design::{Complex64, PoleSet, StateSpace};
 
 use super::numerics::{check_matrix, input_gain_inverse, spectral_norm};
 use crate::ControlError;
@@ -71,20 +71,11 @@ impl SwitchingMatrix {
     /// [`SwitchingMatrix::new`].
     pub fn from_poles(
         plant: &StateSpace,
-        poles: &[Complex64],
+        poles: &(impl PoleSet + ?Sized),
         options: &SwitchingSurfaceOptions,
     ) -> Result<Self, ControlError> {
         let surface = design_switching_surface(plant.a(), plant.b(), poles, options)?;
         Self::new(plant, surface.c())
-    }
-
-    /// As [`SwitchingMatrix::from_poles`] for real poles, with the default surface options.
-    ///
-    /// # Errors
-    /// As [`SwitchingMatrix::from_poles`].
-    pub fn from_real_poles(plant: &StateSpace, poles: &[f64]) -> Result<Self, ControlError> {
-        let poles: Vec<Complex64> = poles.iter().map(|&p| Complex64::new(p, 0.0)).collect();
-        Self::from_poles(plant, &poles, &SwitchingSurfaceOptions::default())
     }
 
     /// The switching matrix C (m×n).

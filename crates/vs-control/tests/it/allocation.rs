@@ -62,7 +62,7 @@ fn four_state_two_input() -> StateSpace {
 #[test]
 fn regulator_and_tracker_updates_do_not_allocate() {
     let sys = four_state_two_input();
-    let c = SwitchingMatrix::from_real_poles(&sys, &[-1.0, -2.0]).unwrap();
+    let c = SwitchingMatrix::from_poles(&sys, &[-1.0, -2.0], &Default::default()).unwrap();
     let options = SlidingModeOptions::new(1e-3, ReachingLaw::power_rate(1.0, 0.5).unwrap())
         .with_switching(SwitchingFunction::unit_vector(0.01).unwrap());
     let mut regulator = design_regulator(&sys, &c, &options)
@@ -79,7 +79,8 @@ fn regulator_and_tracker_updates_do_not_allocate() {
         from_rows("B_r", &[&[0.0], &[64.0]]).unwrap(),
     )
     .unwrap();
-    let surface = IntegralSurfaceDesign::from_real_poles(&motor, &[-10.0, -12.0]).unwrap();
+    let surface =
+        IntegralSurfaceDesign::from_poles(&motor, &[-10.0, -12.0], &Default::default()).unwrap();
     let mut tracker = design_integral_tracker(&motor, &reference, &surface, &options)
         .unwrap()
         .controller::<2, 1, 1>()

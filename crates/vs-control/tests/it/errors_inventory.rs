@@ -601,10 +601,10 @@ mod sliding_mode_refusals {
             Err(ControlError::SingularSurfaceInput { what: "C B", .. })
         ));
         assert!(matches!(
-            SwitchingMatrix::from_real_poles(&p, &[-1.0, -2.0]),
+            SwitchingMatrix::from_poles(&p, &[-1.0, -2.0], &Default::default()),
             Err(ControlError::Design(DesignError::PoleCountMismatch { .. }))
         ));
-        let c = SwitchingMatrix::from_real_poles(&p, &[-1.0]).unwrap();
+        let c = SwitchingMatrix::from_poles(&p, &[-1.0], &Default::default()).unwrap();
         assert!(matches!(
             c.linear_surface::<1, 3>(),
             Err(ControlError::Design(DesignError::DimensionMismatch {
@@ -684,7 +684,7 @@ mod sliding_mode_refusals {
             Err(ControlError::GainLimitTooLow { .. })
         ));
         // The same refusal through a design: ‖C B‖ = 2, 1 + 2 (1 · 1 + 1) = 5 > 4.
-        let c = SwitchingMatrix::from_real_poles(&p, &[-1.0]).unwrap();
+        let c = SwitchingMatrix::from_poles(&p, &[-1.0], &Default::default()).unwrap();
         let limited = options()
             .with_uncertainty(u)
             .with_gain_limit(4.0, Some(1.0));
@@ -752,7 +752,7 @@ mod sliding_mode_refusals {
             reference_feedforward(&p, &unmatched),
             Err(ControlError::UnmatchedReference { .. })
         ));
-        let c = SwitchingMatrix::from_real_poles(&p, &[-1.0]).unwrap();
+        let c = SwitchingMatrix::from_poles(&p, &[-1.0], &Default::default()).unwrap();
         assert!(matches!(
             design_tracker(&p, &unmatched, &c, &options()),
             Err(ControlError::UnmatchedReference { .. })

@@ -47,7 +47,7 @@ fn with_full_state_output(sys: &StateSpace) -> StateSpace {
 fn equivalent_control_leaves_the_designed_sliding_poles() {
     let sys = four_state_two_input();
     let poles = [-1.5, -3.0];
-    let c = SwitchingMatrix::from_real_poles(&sys, &poles).unwrap();
+    let c = SwitchingMatrix::from_poles(&sys, &poles, &Default::default()).unwrap();
     let options = SlidingModeOptions::new(1e-3, ReachingLaw::constant_rate(1.0).unwrap());
     let design = design_regulator(&sys, &c, &options).unwrap();
     // Independent: eig(A + B F_x) with F_x = −(C B)⁻¹ C A is eig((I − B (C B)⁻¹ C) A):
@@ -138,7 +138,7 @@ fn reaching_times_match_the_closed_forms() {
 #[test]
 fn unit_vector_law_decreases_the_norm_of_s_at_rate_eta() {
     let sys = four_state_two_input();
-    let c = SwitchingMatrix::from_real_poles(&sys, &[-1.0, -2.0]).unwrap();
+    let c = SwitchingMatrix::from_poles(&sys, &[-1.0, -2.0], &Default::default()).unwrap();
     let eta = 0.5;
     let h = 1e-3;
     // A matched disturbance B [0.3 sin 3t, 0.3]ᵀ, bounded by β = 0.3 √2.
@@ -208,7 +208,7 @@ fn unit_vector_law_decreases_the_norm_of_s_at_rate_eta() {
 fn integral_surface_starts_at_zero_and_keeps_the_nominal_loop() {
     let sys = four_state_two_input();
     let poles = [-1.0, -1.5, -2.0, -2.5];
-    let surface = IntegralSurfaceDesign::from_real_poles(&sys, &poles).unwrap();
+    let surface = IntegralSurfaceDesign::from_poles(&sys, &poles, &Default::default()).unwrap();
     let h = 1e-3;
     let b = sys.b();
     let direction = Vector4::new(b[(0, 0)], b[(1, 0)], b[(2, 0)], b[(3, 0)]);

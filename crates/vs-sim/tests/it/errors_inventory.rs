@@ -3,7 +3,9 @@
 //! fields are compared with the table.
 
 use nalgebra::{SMatrix, SVector};
+use vs_control::ControlError;
 use vs_design::DesignError;
+use vs_plant::PlantError;
 use vs_sim::SimError;
 use vs_sim::closed_loop::ClosedLoop;
 use vs_sim::elements::Passthrough;
@@ -218,6 +220,192 @@ fn summary_of_a_non_finite_value() {
             what: "value",
             index: 2,
             ..
+        })
+    ));
+}
+
+#[test]
+fn tables_closures_builder_and_run_results() {
+    use vs_control::LoopMeasurement;
+    use vs_sim::adapters::{FnController, FnControllerWithDiagnostics};
+    use vs_sim::closed_loop::{RunOptions, RunResult};
+    use vs_sim::signals::Interpolation;
+    use vs_sim::trace::Trace;
+
+    // Sampled tables.
+    assert!(matches!(
+        Signal::table(&[0.0, 1.0], &[0.0], Interpolation::Linear),
+        Err(SimError::LengthMismatch {
+            expected: 2,
+            found: 1,
+            ..
+        })
+    ));
+    assert!(matches!(
+        Signal::table(&[], &[], Interpolation::ZeroOrderHold),
+        Err(SimError::InvalidCount {
+            name: "table samples",
+            value: 0,
+            ..
+        })
+    ));
+    assert!(matches!(
+        Signal::table(&[0.0, f64::NAN], &[0.0, 1.0], Interpolation::Linear),
+        Err(SimError::InvalidTableEntry {
+            column: "time",
+            index: 1,
+            requirement: "finite",
+            ..
+        })
+    ));
+    assert!(matches!(
+        Signal::table(&[0.0, 2.0, 1.0], &[0.0; 3], Interpolation::Linear),
+        Err(SimError::InvalidTableEntry {
+            column: "time",
+            index: 2,
+            value: 1.0,
+            requirement: "strictly after the previous time",
+        })
+    ));
+    assert!(matches!(
+        Signal::table(&[0.0, 1.0], &[0.0, f64::INFINITY], Interpolation::Linear),
+        Err(SimError::InvalidTableEntry {
+            column: "value",
+            index: 1,
+            ..
+        })
+    ));
+
+    // Closure controllers.
+    let law = |_: &LoopMeasurement<0, 2, 0>| SVector::<f64, 1>::zeros();
+    assert!(matches!(
+        FnController::new(0.0, law),
+        Err(ControlError::InvalidParameter {
+            name: "controller period",
+            ..
+        })
+    ));
+    let law = |_: &LoopMeasurement<0, 2, 0>, _: &mut [f64]| SVector::<f64, 1>::zeros();
+    assert!(matches!(
+        FnControllerWithDiagnostics::new(f64::NAN, ["S"], law),
+        Err(ControlError::InvalidParameter {
+            name: "controller period",
+            ..
+        })
+    ));
+
+    // The builder checks what `start` checks.
+    let h = 0.01;
+    let plant = || ExactZoh::new("plant", &double_integrator(), h).unwrap();
+    assert!(matches!(
+        ClosedLoop::builder(plant(), unit_sign_law(2.5 * h)).build(),
+        Err(SimError::PeriodNotMultiple { .. })
+    ));
+    assert_eq!(
+        parameter_of(
+            ClosedLoop::builder(plant(), unit_sign_law(-1.0))
+                .build()
+                .map(drop)
+        ),
+        "controller period"
+    );
+    /// A law on a one-state model driven by one reference.
+    struct Tracker;
+    impl vs_control::Controller for Tracker {
+        type Measurement = LoopMeasurement<1, 2, 1>;
+        type Output = SVector<f64, 1>;
+        fn sample_period(&self) -> f64 {
+            0.01
+        }
+        fn update(&mut self, m: &Self::Measurement) -> Self::Output {
+            SVector::<f64, 1>::new(m.model_state[0] - m.measured_output[0])
+        }
+        fn reset(&mut self) {}
+    }
+    let model = ExactZoh::new("model", &linear::<1, 1>(&[&[-1.0]], &[&[1.0]]), 2.0 * h).unwrap();
+    assert!(matches!(
+        ClosedLoop::builder(plant(), Tracker)
+            .reference_model(model, SVector::zeros(), [Signal::constant(1.0).unwrap()])
+            .build(),
+        Err(SimError::StepMismatch { block: "model", .. })
+    ));
+    let sys = double_integrator().to_state_space().unwrap();
+    assert!(matches!(
+        ClosedLoop::builder_from_state_space(&sys, h, unit_sign_law(h))
+            .and_then(|builder| builder.initial_state(SVector::<f64, 3>::zeros()).build()),
+        Err(SimError::Plant(PlantError::Design(
+            DesignError::DimensionMismatch { what: "A", .. }
+        )))
+    ));
+    assert_eq!(
+        parameter_of(
+            ClosedLoop::builder_from_state_space(&sys, 0.0, unit_sign_law(h))
+                .and_then(|builder| builder.initial_state(SVector::<f64, 2>::zeros()).build())
+                .map(drop)
+        ),
+        "step"
+    );
+
+    /// A user's propagator that reports a step of 0.
+    struct NoStep;
+    impl vs_sim::propagator::Propagator<2, 1, 2> for NoStep {
+        fn name(&self) -> &'static str {
+            "no step"
+        }
+        fn step_size(&self) -> f64 {
+            0.0
+        }
+        fn advance(
+            &self,
+            _: f64,
+            _: &mut SVector<f64, 2>,
+            _: &SVector<f64, 1>,
+            _: &SVector<f64, 2>,
+        ) {
+        }
+        fn output(&self, _: f64, x: &SVector<f64, 2>, _: &SVector<f64, 1>) -> SVector<f64, 2> {
+            *x
+        }
+    }
+    assert_eq!(
+        parameter_of(
+            ClosedLoop::builder(NoStep, unit_sign_law(h))
+                .build()
+                .map(drop)
+        ),
+        "step"
+    );
+
+    // Typed results.
+    let mut sim = unit_sign_loop(h, h);
+    assert_eq!(
+        parameter_of(sim.run_result(&RunOptions::new(f64::NAN))),
+        "horizon"
+    );
+    let trace =
+        Trace::from_columns(vec!["t".into(), "xp1".into()], vec![vec![0.0], vec![1.0]]).unwrap();
+    match RunResult::<2, 0, 0, 1, 2>::from_trace(&trace) {
+        Err(SimError::UnknownColumn { name, available }) => {
+            assert_eq!(name, "xp2");
+            assert_eq!(available, ["t", "xp1"]);
+        }
+        other => panic!("expected UnknownColumn, got {other:?}"),
+    }
+    let mut result = sim.run_result(&RunOptions::new(0.1)).unwrap();
+    result.time.push(1.0);
+    assert!(matches!(
+        result.to_trace(),
+        Err(SimError::LengthMismatch {
+            what: "trace column rows",
+            ..
+        })
+    ));
+    assert!(matches!(
+        Trace::from_columns(vec!["t".into()], vec![]),
+        Err(SimError::LengthMismatch {
+            what: "trace columns (one per name)",
+            expected: 1,
+            found: 0,
         })
     ));
 }

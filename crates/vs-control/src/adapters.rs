@@ -5,9 +5,8 @@
 //! also lets the law write named internal signals (a sliding variable S) into a slice, which
 //! the loop records in its trace like any controller's diagnostics.
 //!
-//! These adapters live in vs-sim rather than beside the trait in vs-control only because
-//! the loop is where a closure law is wanted; they use nothing of vs-sim and could move to
-//! vs-control (with a re-export here) without changing their users.
+//! They live beside the [`Controller`] trait; vs-sim re-exports them as `vs_sim::adapters`,
+//! where a closure law is usually wanted.
 //!
 //! A closure keeps its captured state across runs: [`Controller::reset`] (called at the
 //! start of every run) clears the diagnostics but cannot rewind what the closure captured,
@@ -15,17 +14,15 @@
 
 use core::fmt;
 
+use crate::{ControlError, Controller, LoopMeasurement};
 use nalgebra::SVector;
-use vs_control::{Controller, LoopMeasurement};
-
-use crate::SimError;
 
 /// Checks a controller's sample period.
-fn check_period(period: f64) -> Result<f64, SimError> {
+fn check_period(period: f64) -> Result<f64, ControlError> {
     if period.is_finite() && period > 0.0 {
         Ok(period)
     } else {
-        Err(SimError::InvalidParameter {
+        Err(ControlError::InvalidParameter {
             name: "controller period",
             value: period,
             requirement: "finite and positive",
@@ -39,8 +36,8 @@ fn check_period(period: f64) -> Result<f64, SimError> {
 /// references from its argument, `M` commands from its result.
 ///
 /// ```
-/// use vs_sim::adapters::FnController;
-/// use vs_sim::nalgebra::SVector;
+/// use vs_control::adapters::FnController;
+/// use vs_control::nalgebra::SVector;
 /// use vs_control::{Controller, LoopMeasurement};
 ///
 /// let mut relay = FnController::new(0.01, |m: &LoopMeasurement<0, 2, 0>| {
@@ -53,7 +50,7 @@ fn check_period(period: f64) -> Result<f64, SimError> {
 ///     measured_output: SVector::<f64, 2>::new(1.0, -3.0),
 /// };
 /// assert_eq!(relay.update(&m)[0], 1.0);
-/// # Ok::<(), vs_sim::SimError>(())
+/// # Ok::<(), vs_control::ControlError>(())
 /// ```
 #[derive(Clone)]
 pub struct FnController<F, const NM: usize, const P: usize, const R: usize, const M: usize> {
@@ -69,9 +66,9 @@ where
     /// The law `law` sampled every `period` seconds.
     ///
     /// # Errors
-    /// [`SimError::InvalidParameter`] named `controller period` when `period` is not finite
+    /// [`ControlError::InvalidParameter`] named `controller period` when `period` is not finite
     /// and positive.
-    pub fn new(period: f64, law: F) -> Result<Self, SimError> {
+    pub fn new(period: f64, law: F) -> Result<Self, ControlError> {
         Ok(Self {
             period: check_period(period)?,
             law,
@@ -111,8 +108,8 @@ impl<F, const NM: usize, const P: usize, const R: usize, const M: usize> fmt::De
 /// is given; the loop records them under those names.
 ///
 /// ```
-/// use vs_sim::adapters::FnControllerWithDiagnostics;
-/// use vs_sim::nalgebra::SVector;
+/// use vs_control::adapters::FnControllerWithDiagnostics;
+/// use vs_control::nalgebra::SVector;
 /// use vs_control::{Controller, LoopMeasurement};
 ///
 /// let mut relay = FnControllerWithDiagnostics::new(0.01, ["S"], |m: &LoopMeasurement<0, 2, 0>, out: &mut [f64]| {
@@ -127,7 +124,7 @@ impl<F, const NM: usize, const P: usize, const R: usize, const M: usize> fmt::De
 /// let mut s = [0.0];
 /// relay.diagnostics(&mut s);
 /// assert_eq!((relay.diagnostic_names(), s), (vec!["S".to_owned()], [-2.0]));
-/// # Ok::<(), vs_sim::SimError>(())
+/// # Ok::<(), vs_control::ControlError>(())
 /// ```
 #[derive(Clone)]
 pub struct FnControllerWithDiagnostics<
@@ -153,9 +150,9 @@ where
     /// the law is given has one entry per name, zero before it writes).
     ///
     /// # Errors
-    /// [`SimError::InvalidParameter`] named `controller period` when `period` is not finite
+    /// [`ControlError::InvalidParameter`] named `controller period` when `period` is not finite
     /// and positive.
-    pub fn new<I>(period: f64, names: I, law: F) -> Result<Self, SimError>
+    pub fn new<I>(period: f64, names: I, law: F) -> Result<Self, ControlError>
     where
         I: IntoIterator,
         I::Item: Into<String>,
