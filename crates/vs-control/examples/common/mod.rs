@@ -17,9 +17,8 @@ use vs_design::dense::from_rows;
 use vs_plant::models::b747::{B747Lateral, LateralOutput};
 use vs_plant::nonlinear::Saturation;
 use vs_sim::closed_loop::{ClosedLoop, RunOptions};
-use vs_sim::elements::Passthrough;
 use vs_sim::metrics::{SlidingMetricsOptions, sliding_metrics, tracking_metrics};
-use vs_sim::propagator::{ExactZoh, NoBlock};
+use vs_sim::propagator::ExactZoh;
 use vs_sim::signals::{LoadDisturbance, Signal};
 use vs_sim::trace::Trace;
 
@@ -141,24 +140,16 @@ pub(crate) fn cart_pole() -> Result<ExampleRun, Box<dyn Error>> {
     let band = 3.0 * k_max * sample_period;
     let reaching_time_bound = design.reaching_time_bound(&[s0]) + sample_period;
     let b_column = SVector::<f64, 4>::from_fn(|i, _| direction[(i, 0)]);
-    let mut sim = ClosedLoop {
-        plant: ExactZoh::<4, 1, 4>::from_state_space(
-            "cart-pole",
-            &sys.with_output(faer::Mat::identity(4, 4), faer::Mat::zeros(4, 1))?,
-            h,
-        )?,
-        plant_initial: x0,
-        model: NoBlock::new(h)?,
-        model_initial: SVector::zeros(),
-        reference: [],
-        disturbances: vec![LoadDisturbance::new(
+    // The loop builder: plant, controller and initial state, then the parts that differ
+    // from its defaults (a disturbance, a saturating actuator).
+    let mut sim = ClosedLoop::builder_from_state_space(&sys, h, design.controller::<4, 1>()?)?
+        .initial_state(x0)
+        .disturbance(LoadDisturbance::new(
             b_column,
             Signal::step(1.0, 0.0, 1.0)?,
-        )?],
-        actuator: [Saturation::new(-20.0, 20.0)?],
-        sensor: Passthrough,
-        controller: design.controller()?,
-    };
+        )?)
+        .actuator(Saturation::new(-20.0, 20.0)?)
+        .build()?;
     let trace = sim.run(&RunOptions::new(horizon))?;
     let (reaching_time, max_abs_s_after_reaching, final_state_norm, peak_abs_u) =
         summarise(&trace, 4, 1, band)?;
@@ -196,17 +187,9 @@ pub(crate) fn mimo_regulator() -> Result<ExampleRun, Box<dyn Error>> {
     let k_max = design.switching_gain().at(x0.norm());
     let band = 3.0 * k_max * sample_period;
     let reaching_time_bound = design.reaching_time_bound(s0.as_slice()) + sample_period;
-    let mut sim = ClosedLoop {
-        plant: ExactZoh::<4, 2, 4>::from_state_space("747", &sys, h)?,
-        plant_initial: x0,
-        model: NoBlock::new(h)?,
-        model_initial: SVector::zeros(),
-        reference: [],
-        disturbances: Vec::new(),
-        actuator: Passthrough,
-        sensor: Passthrough,
-        controller: design.controller()?,
-    };
+    let mut sim = ClosedLoop::builder_from_state_space(&sys, h, design.controller::<4, 2>()?)?
+        .initial_state(x0)
+        .build()?;
     let trace = sim.run(&RunOptions::new(horizon))?;
     let (reaching_time, max_abs_s_after_reaching, final_state_norm, peak_abs_u) =
         summarise(&trace, 4, 2, band)?;
@@ -250,20 +233,17 @@ pub(crate) fn tracking() -> Result<ExampleRun, Box<dyn Error>> {
     let options = options.with_switching(SwitchingFunction::boundary_layer(band)?);
     let design = design_integral_tracker(&sys, &reference_model, &surface, &options)?;
     let b_column = Vector2::new(direction[(0, 0)], direction[(1, 0)]);
-    let mut sim = ClosedLoop {
-        plant: ExactZoh::<2, 1, 2>::from_state_space("servo", &sys, h)?,
-        plant_initial: Vector2::zeros(),
-        model: ExactZoh::<2, 1, 2>::from_state_space("reference", &reference_model, h)?,
-        model_initial: Vector2::zeros(),
-        reference: [Signal::sine(1.0, 2.0, 0.0)?],
-        disturbances: vec![LoadDisturbance::new(
+    let mut sim = ClosedLoop::builder_from_state_space(&sys, h, design.controller::<2, 1, 1>()?)?
+        .reference_model(
+            ExactZoh::<2, 1, 2>::from_state_space("reference", &reference_model, h)?,
+            Vector2::zeros(),
+            [Signal::sine(1.0, 2.0, 0.0)?],
+        )
+        .disturbance(LoadDisturbance::new(
             b_column,
             Signal::step(2.0, 0.0, -0.5)?,
-        )?],
-        actuator: Passthrough,
-        sensor: Passthrough,
-        controller: design.controller()?,
-    };
+        )?)
+        .build()?;
     let trace = sim.run(&RunOptions::new(horizon))?;
     let (reaching_time, max_abs_s_after_reaching, _, peak_abs_u) = summarise(&trace, 2, 1, band)?;
     let t = trace.column("t")?;
