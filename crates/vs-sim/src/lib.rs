@@ -26,6 +26,7 @@
 //!
 //! ```
 //! use vs_control::LoopMeasurement;
+//! use vs_control::sliding_mode::SwitchingFunction;
 //! use vs_design::{StateSpace, dense::from_rows};
 //! use vs_sim::adapters::FnControllerWithDiagnostics;
 //! use vs_sim::closed_loop::{ClosedLoop, RunOptions};
@@ -40,7 +41,7 @@
 //! let relay = FnControllerWithDiagnostics::new(0.01, ["S"], |m: &LoopMeasurement<0, 2, 0>, s: &mut [f64]| {
 //!     let y = m.measured_output;
 //!     s.fill(y[0] + y[1]);
-//!     SVector::<f64, 1>::new(-(y[0] + y[1]).signum())
+//!     SVector::<f64, 1>::new(-SwitchingFunction::Sign.apply(y[0] + y[1]))
 //! })?;
 //! let mut sim = ClosedLoop::builder_from_state_space(&sys, 0.001, relay)?
 //!     .initial_state(SVector::from([1.0, 0.0]))

@@ -130,22 +130,8 @@ impl<const N: usize, const M: usize, const Q: usize, const ND: usize>
         } else {
             self.gain_floor
         };
-        // σ(S) k: for `sign` the products k · (±1, 0) are exactly k, −k and 0, so they are
-        // chosen rather than multiplied, one multiplication less on the path to u.
-        let switching_term = match self.switching {
-            SwitchingFunction::Sign => s.map(|si| {
-                if si > 0.0 {
-                    k
-                } else if si < 0.0 {
-                    -k
-                } else {
-                    0.0
-                }
-            }),
-            // The other functions through their one definition (the unit-vector law on the
-            // whole of S).
-            _ => self.switching.apply_vector(&s) * k,
-        };
+        // k σ(S) through the one definition of the switching functions.
+        let switching_term = self.switching.scaled_vector(&s, k);
         self.last_s = s;
         self.last_gain = k;
         self.last_u_eq = u_eq;

@@ -159,6 +159,26 @@ impl SwitchingFunction {
             _ => s.map(|si| self.apply(si)),
         }
     }
+
+    /// The switching term `k σ(S)` for a gain k ≥ 0. For [`SwitchingFunction::Sign`] the
+    /// products k · (±1, 0) are selected instead of multiplied (the same numbers, one
+    /// multiplication less on a law's critical path; a NaN component gives 0, and the loop
+    /// refuses the non-finite state that produced it). Allocates nothing.
+    #[inline]
+    pub fn scaled_vector<const M: usize>(&self, s: &SVector<f64, M>, k: f64) -> SVector<f64, M> {
+        match *self {
+            Self::Sign => s.map(|si| {
+                if si > 0.0 {
+                    k
+                } else if si < 0.0 {
+                    -k
+                } else {
+                    0.0
+                }
+            }),
+            _ => self.apply_vector(s) * k,
+        }
+    }
 }
 
 /// `sgn(s)` with `sgn(0) = 0` (and NaN for NaN).
@@ -188,6 +208,28 @@ fn unit(s: f64, norm: f64, delta: f64) -> f64 {
 mod tests {
     use super::*;
     use nalgebra::Vector2;
+
+    /// `k σ(S)` equals σ(S) times k for every function, the sign's selected products
+    /// included, on values either side of zero and at zero.
+    #[test]
+    fn scaled_vector_is_the_gain_times_the_function() {
+        let s = nalgebra::Vector3::new(-0.7, 0.0, 2.5e-3);
+        for f in [
+            SwitchingFunction::Sign,
+            SwitchingFunction::boundary_layer(0.01).unwrap(),
+            SwitchingFunction::sigmoid(0.1).unwrap(),
+            SwitchingFunction::tanh(0.2).unwrap(),
+            SwitchingFunction::unit_vector(0.0).unwrap(),
+        ] {
+            for k in [0.0, 1.0, 3.7] {
+                assert_eq!(
+                    f.scaled_vector(&s, k),
+                    f.apply_vector(&s) * k,
+                    "{f:?}, k = {k}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn scalar_functions_match_their_definitions() {

@@ -4,6 +4,7 @@
 //! arithmetic on linear data, the trace of `ClosedLoop::run`, and elements composed by hand.
 
 use nalgebra::SVector;
+use vs_control::sliding_mode::SwitchingFunction;
 use vs_control::{Controller, LoopMeasurement};
 use vs_plant::block::{FnBlock, ScalarElement};
 use vs_plant::nonlinear::{Backlash, DeadZone, Saturation};
@@ -53,7 +54,7 @@ impl Controller for Follower {
     }
     fn update(&mut self, m: &Self::Measurement) -> Self::Output {
         self.s = m.model_state[0] - m.measured_output[0];
-        SVector::<f64, 1>::new(2.0 * self.s.signum() + m.reference[0])
+        SVector::<f64, 1>::new(2.0 * SwitchingFunction::Sign.apply(self.s) + m.reference[0])
     }
     fn reset(&mut self) {
         self.s = 0.0;
@@ -141,7 +142,9 @@ fn closure_controllers_equal_the_controller_type() {
     let sys = double_integrator().to_state_space().unwrap();
     // The law of `SignLaw` with c = k = 1, written as a closure.
     let law = FnController::new(period, |m: &LoopMeasurement<0, 2, 0>| {
-        SVector::<f64, 1>::new(-(m.measured_output[0] + m.measured_output[1]).signum())
+        SVector::<f64, 1>::new(
+            -SwitchingFunction::Sign.apply(m.measured_output[0] + m.measured_output[1]),
+        )
     })
     .unwrap();
     let mut sim = ClosedLoop::builder_from_state_space(&sys, h, law)
@@ -168,7 +171,7 @@ fn closure_controllers_equal_the_controller_type() {
         |m: &LoopMeasurement<0, 2, 0>, out: &mut [f64]| {
             let s = m.measured_output[0] + m.measured_output[1];
             out.fill(s);
-            SVector::<f64, 1>::new(-s.signum())
+            SVector::<f64, 1>::new(-SwitchingFunction::Sign.apply(s))
         },
     )
     .unwrap();

@@ -1,6 +1,7 @@
 //! Small plants and controllers shared by the tests.
 
 use nalgebra::SVector;
+use vs_control::sliding_mode::SwitchingFunction;
 use vs_control::{Controller, LoopMeasurement};
 use vs_design::StateSpace;
 use vs_design::dense::from_rows;
@@ -40,7 +41,7 @@ impl Controller for SignLaw {
     }
     fn update(&mut self, m: &Self::Measurement) -> Self::Output {
         self.s = self.c * m.measured_output[0] + m.measured_output[1];
-        SVector::<f64, 1>::new(-self.k * self.s.signum())
+        SVector::<f64, 1>::new(-self.k * SwitchingFunction::Sign.apply(self.s))
     }
     fn reset(&mut self) {
         self.s = 0.0;

@@ -2,6 +2,7 @@
 //! metrics and against an independent scalar recursion.
 
 use nalgebra::SVector;
+use vs_control::sliding_mode::SwitchingFunction;
 use vs_control::{Controller, LoopMeasurement};
 use vs_plant::block::ScalarElement;
 use vs_sim::closed_loop::{ClosedLoop, RunOptions};
@@ -131,7 +132,9 @@ impl Controller for ModelFollowing {
     fn update(&mut self, m: &Self::Measurement) -> Self::Output {
         let (xm, xp, r) = (m.model_state[0], m.measured_output[0], m.reference[0]);
         self.s = xm - xp;
-        SVector::<f64, 1>::new(-2.0 * xm + 2.0 * r + xp + self.k * self.s.signum())
+        SVector::<f64, 1>::new(
+            -2.0 * xm + 2.0 * r + xp + self.k * SwitchingFunction::Sign.apply(self.s),
+        )
     }
     fn reset(&mut self) {
         self.s = 0.0;
@@ -258,7 +261,7 @@ impl Controller for OutputRelay {
         self.period
     }
     fn update(&mut self, m: &Self::Measurement) -> Self::Output {
-        SVector::<f64, 1>::new(-self.k * m.measured_output[0].signum())
+        SVector::<f64, 1>::new(-self.k * SwitchingFunction::Sign.apply(m.measured_output[0]))
     }
     fn reset(&mut self) {}
 }
