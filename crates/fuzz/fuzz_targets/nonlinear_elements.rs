@@ -156,6 +156,7 @@ fn check_describing_function<E: ScalarElement>(
     let config = FourierOptions {
         samples_per_period: usize::from(input.samples),
         transient_periods: usize::from(input.transient_periods % 4),
+        ..Default::default()
     };
     let Ok(n) = describing_function(element, amplitude, config) else {
         return;
@@ -252,6 +253,7 @@ fn check_backlash_functions(d: f64, m: f64, input: &Input) {
         let config = FourierOptions {
             samples_per_period: samples,
             transient_periods: 2,
+            ..Default::default()
         };
         if let Ok(numerical) = describing_function(&mut play, amplitude, config) {
             assert!(

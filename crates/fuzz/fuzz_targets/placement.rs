@@ -95,7 +95,9 @@ fuzz_target!(|input: Input| {
         require_controllable: input.require_controllable,
         rank: RankOptions {
             relative_tolerance: input.rank_tolerance.map(Num::value),
+            ..Default::default()
         },
+        ..Default::default()
     };
     if input.observer {
         let c = matrix(m, n, &input.b);

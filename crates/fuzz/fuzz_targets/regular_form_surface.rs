@@ -163,6 +163,7 @@ fuzz_target!(|input: Input| {
             input.zero_tolerance,
             RegularFormOptions::default().zero_tolerance,
         ),
+        ..Default::default()
     };
     let rf = match &transform {
         None => RegularForm::from_qr(a.as_ref(), b.as_ref()),

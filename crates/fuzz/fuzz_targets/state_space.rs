@@ -179,6 +179,7 @@ fuzz_target!(|input: Input| {
 
     let options = RankOptions {
         relative_tolerance: input.relative_tolerance.map(Num::value),
+        ..Default::default()
     };
     let kalman = kalman_decomposition(a.as_ref(), b.as_ref(), &options);
     match &kalman {
