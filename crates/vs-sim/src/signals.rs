@@ -335,8 +335,31 @@ impl Signal {
     }
 
     /// The value at time `t`.
-    #[inline]
+    // Inlined with the two shapes a loop meets every step (a constant, one step) and
+    // nothing else, so that the call costs a compare or two; the other shapes are out of
+    // line, in `other_value`, where their size does not weigh on the loop's code.
+    #[inline(always)]
     pub fn value(&self, t: f64) -> f64 {
+        match &self.shape {
+            Shape::Constant(level) => *level,
+            Shape::Step {
+                time,
+                before,
+                after,
+            } => {
+                if t >= *time {
+                    *after
+                } else {
+                    *before
+                }
+            }
+            _ => self.other_value(t),
+        }
+    }
+
+    /// [`Signal::value`] of the shapes other than a constant and one step.
+    #[inline(never)]
+    fn other_value(&self, t: f64) -> f64 {
         match &self.shape {
             Shape::Constant(level) => *level,
             Shape::Step {
