@@ -13,9 +13,7 @@ use vs_design::controllability::{RankOptions, controllability};
 use vs_design::dense::from_rows;
 use vs_design::placement::place_poles;
 use vs_design::regular_form::RegularForm;
-use vs_plant::describing_function::{
-    FourierConfig, backlash_describing_function, describing_function,
-};
+use vs_plant::describing_function::{BacklashSine, FourierConfig, describing_function};
 use vs_plant::nonlinear::Backlash;
 
 /// Seed of the random pairs (any fixed value; the same problems every run).
@@ -97,7 +95,14 @@ fn bench_regular_form(c: &mut Criterion) {
 fn bench_describing_function(c: &mut Criterion) {
     let mut group = c.benchmark_group("describing function");
     group.bench_function("backlash closed form", |bench| {
-        bench.iter(|| backlash_describing_function(black_box(0.1), 1.0, black_box(1.0)))
+        bench.iter(|| {
+            BacklashSine {
+                half_width: black_box(0.1),
+                slope: 1.0,
+                amplitude: black_box(1.0),
+            }
+            .describing_function()
+        })
     });
     let mut element = Backlash::new(0.1, 1.0, 0.0, 0.0).unwrap_or_else(|e| panic!("{e}"));
     group.bench_function("backlash simulated, 4096 samples x 3 periods", |bench| {

@@ -5,8 +5,7 @@
 use crate::paper_a::printed::PAPER_A_AP;
 use num_complex::Complex64;
 use vs_plant::describing_function::{
-    FirstOrderFit, FourierConfig, backlash_describing_function, backlash_operating_point,
-    describing_function,
+    BacklashSine, FirstOrderFit, FourierConfig, backlash_operating_point, describing_function,
 };
 use vs_plant::nonlinear::Backlash;
 
@@ -41,7 +40,13 @@ pub fn section(ctx: &mut Context) -> Result<(), String> {
         let ratio = 10f64
             .powf(k as f64 / (n_points - 1) as f64 * 20f64.log10())
             .max(1.0 + 1e-9);
-        let n = backlash_describing_function(d, slope, ratio * d).map_err(e)?;
+        let n = BacklashSine {
+            half_width: d,
+            slope,
+            amplitude: ratio * d,
+        }
+        .describing_function()
+        .map_err(e)?;
         mag.push((ratio, n.norm()));
         phase.push((ratio, n.arg().to_degrees()));
         phase_printed.push((
@@ -56,7 +61,13 @@ pub fn section(ctx: &mut Context) -> Result<(), String> {
     for &ratio in &[1.05, 1.2, 1.5, 2.0, 3.0, 5.0, 10.0, 20.0] {
         let mut element = Backlash::new(d, slope, 0.0, 0.0).map_err(e)?;
         let n_num = describing_function(&mut element, ratio * d, config).map_err(e)?;
-        let n = backlash_describing_function(d, slope, ratio * d).map_err(e)?;
+        let n = BacklashSine {
+            half_width: d,
+            slope,
+            amplitude: ratio * d,
+        }
+        .describing_function()
+        .map_err(e)?;
         worst = worst.max((n_num - n).norm() / n.norm());
         numeric.push((ratio, n_num));
     }
@@ -74,7 +85,13 @@ pub fn section(ctx: &mut Context) -> Result<(), String> {
         time_constant: t,
     };
     let op = backlash_operating_point(fit, slope).map_err(e)?;
-    let n_op = backlash_describing_function(op.ratio, slope, 1.0).map_err(e)?;
+    let n_op = BacklashSine {
+        half_width: op.ratio,
+        slope,
+        amplitude: 1.0,
+    }
+    .describing_function()
+    .map_err(e)?;
     ctx.summary
         .number("paper_a.describing_function.k", k, Check::EXACTISH);
     ctx.summary
