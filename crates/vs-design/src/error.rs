@@ -217,6 +217,52 @@ pub enum DesignError {
     /// The system matrix has no proper invariant-zero structure (the Rosenbrock pencil is singular).
     #[error("the Rosenbrock pencil is singular: every complex number is an invariant zero")]
     DegenerateZeros,
+    /// A matrix that must be symmetric is not.
+    #[error("{what} must be symmetric: max |M_ij − M_ji| = {asymmetry:.3e} exceeds {tolerance:.3e}")]
+    NotSymmetric {
+        /// Which matrix (e.g. `Q`, `R`).
+        what: &'static str,
+        /// The largest asymmetry found.
+        asymmetry: f64,
+        /// The tolerance applied (relative tolerance times the largest entry).
+        tolerance: f64,
+    },
+    /// A weight that must be positive semidefinite has a negative eigenvalue.
+    #[error("{what} must be positive semidefinite: eigenvalue {min_eigenvalue:.3e} is below −{tolerance:.3e}")]
+    NotPositiveSemidefinite {
+        /// Which matrix.
+        what: &'static str,
+        /// Its smallest eigenvalue.
+        min_eigenvalue: f64,
+        /// The tolerance applied.
+        tolerance: f64,
+    },
+    /// A weight that must be positive definite is not (numerically).
+    #[error("{what} must be positive definite: smallest eigenvalue {min_eigenvalue:.3e} is not above {tolerance:.3e}")]
+    NotPositiveDefinite {
+        /// Which matrix.
+        what: &'static str,
+        /// Its smallest eigenvalue.
+        min_eigenvalue: f64,
+        /// The tolerance applied.
+        tolerance: f64,
+    },
+    /// The Hamiltonian of a Riccati equation has an eigenvalue on the imaginary axis, so no
+    /// stabilising solution exists (typically a mode of A on the axis that the weight Q does
+    /// not see).
+    #[error("the Hamiltonian has eigenvalue {eigenvalue} on the imaginary axis (|Re λ| ≤ {tolerance:.3e}); no stabilising solution exists")]
+    ImaginaryAxisEigenvalue {
+        /// The eigenvalue closest to the axis.
+        eigenvalue: Complex64,
+        /// The tolerance on |Re λ| applied.
+        tolerance: f64,
+    },
+    /// A computed Riccati solution does not stabilise the closed loop.
+    #[error("the Riccati solution is not stabilising: a closed-loop pole has real part {max_real_part:.3e}")]
+    NoStabilisingSolution {
+        /// The largest real part of the closed-loop poles.
+        max_real_part: f64,
+    },
     /// A decomposition of faer did not converge.
     #[error("{what} did not converge")]
     NoConvergence {

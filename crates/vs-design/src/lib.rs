@@ -7,6 +7,8 @@
 //!   tests, and their observability duals.
 //! - [`placement`]: pole placement by state feedback (single-input, robust multi-input, partially
 //!   controllable pairs) and observer gains by duality.
+//! - [`riccati`]: the continuous algebraic Riccati equation (Schur method with Newton
+//!   refinement, residual and condition figures) and the LQ regulator.
 //! - [`regular_form`]: the Utkin–Young regular form `MB = [0; B2]` (QR-based or user-given M).
 //! - [`switching_surface`]: switching-surface design by regular-form pole assignment.
 //! - [`sliding`]: equivalent-control dynamics and sliding eigenvalues of any switching matrix C.
@@ -36,6 +38,7 @@ pub mod expm;
 pub mod model_following;
 pub mod placement;
 pub mod regular_form;
+pub mod riccati;
 pub mod sliding;
 mod state_space;
 pub mod switching_surface;

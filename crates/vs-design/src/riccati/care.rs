@@ -1,0 +1,190 @@
+//! The Schur-method solver of the CARE: checks, scaling, the ordered Schur form of the
+//! Hamiltonian, `X = U2 U1⁻¹`, Newton refinement and the figures of the result (Laub, IEEE TAC
+//! 24(6), 1979; see the module docs of [`crate::riccati`]).
+
+use faer::{Mat, MatRef, c64};
+use num_complex::Complex64;
+
+use super::balance::scale;
+use super::input::check;
+use super::refine::{condition, newton, residual, symmetrise};
+use super::schur::{complex_schur, reorder};
+use super::CareOptions;
+use crate::DesignError;
+use crate::controllability::kalman_decomposition;
+use crate::dense::eigenvalues;
+
+/// The stabilising solution X of a CARE and the figures that say how good it is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CareSolution {
+    x: Mat<f64>,
+    gain: Mat<f64>,
+    closed_loop_poles: Vec<Complex64>,
+    relative_residual: f64,
+    schur_relative_residual: f64,
+    refinement_steps: usize,
+    condition_estimate: f64,
+    inverse_separation: f64,
+    basis_rcond: f64,
+}
+
+impl CareSolution {
+    /// The stabilising solution X (n×n, symmetric positive semidefinite).
+    pub fn x(&self) -> MatRef<'_, f64> {
+        self.x.as_ref()
+    }
+    /// `K = R⁻¹ Bᵀ X` (m×n), the gain of `u = −K x`.
+    pub fn gain(&self) -> MatRef<'_, f64> {
+        self.gain.as_ref()
+    }
+    /// The eigenvalues of `A − B R⁻¹ Bᵀ X`, recomputed from that matrix, sorted; all in the
+    /// open left half-plane.
+    pub fn closed_loop_poles(&self) -> &[Complex64] {
+        &self.closed_loop_poles
+    }
+    /// `‖AᵀX + XA − XGX + Q‖_F / (‖AᵀX‖_F + ‖XA‖_F + ‖XGX‖_F + ‖Q‖_F)`, `G = B R⁻¹ Bᵀ`.
+    pub fn relative_residual(&self) -> f64 {
+        self.relative_residual
+    }
+    /// The relative residual of the Schur solution, before refinement.
+    pub fn schur_relative_residual(&self) -> f64 {
+        self.schur_relative_residual
+    }
+    /// Newton steps kept (each lowered the residual).
+    pub fn refinement_steps(&self) -> usize {
+        self.refinement_steps
+    }
+    /// Estimate of the first-order relative condition number of X: a relative perturbation ε
+    /// of A, G and Q moves X by about `κ ε` relatively.
+    pub fn condition_estimate(&self) -> f64 {
+        self.condition_estimate
+    }
+    /// Estimate of `‖Ω⁻¹‖` for `Ω(Z) = A_cᵀ Z + Z A_c`, `A_c = A − G X` (the reciprocal of
+    /// the separation of `A_cᵀ` and `−A_c`).
+    pub fn inverse_separation(&self) -> f64 {
+        self.inverse_separation
+    }
+    /// Reciprocal 2-norm condition number of U1 in the scaled problem; small values mean a
+    /// stabilising solution of large norm or a nearly unstabilisable pair.
+    pub fn basis_rcond(&self) -> f64 {
+        self.basis_rcond
+    }
+}
+
+/// Solves `Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q = 0` for its stabilising solution.
+///
+/// # Errors
+/// Dimension and finiteness errors on A (n×n, n ≥ 1), B (n×m, m ≥ 1), Q (n×n) and R (m×m);
+/// [`DesignError::InvalidOption`] for a bad tolerance; [`DesignError::NotSymmetric`] for Q or
+/// R; [`DesignError::NotPositiveSemidefinite`] for Q; [`DesignError::NotPositiveDefinite`]
+/// for R; [`DesignError::Unstabilisable`] when an uncontrollable mode of (A, B) has
+/// `Re λ ≥ 0`; [`DesignError::ImaginaryAxisEigenvalue`] when the Hamiltonian has an eigenvalue
+/// on (or within the tolerance of) the imaginary axis; [`DesignError::Singular`] (`"U1"`)
+/// and [`DesignError::NoStabilisingSolution`] if the computed subspace does not give a
+/// stabilising X (no finite input passing the earlier checks is known to reach them).
+pub fn solve_care(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    options: &CareOptions,
+) -> Result<CareSolution, DesignError> {
+    let checked = check(a, b, q, r, options)?;
+    let n = checked.n;
+    let g = checked.g;
+    let kalman = kalman_decomposition(a, b, &options.rank)?;
+    if let Some(mode) = kalman
+        .uncontrollable_modes()
+        .iter()
+        .copied()
+        .filter(|l| l.re >= 0.0)
+        .max_by(|x, y| x.re.total_cmp(&y.re))
+    {
+        return Err(DesignError::Unstabilisable { mode });
+    }
+    let scaled = scale(a, g.as_ref(), q, options.balance);
+    let h = Mat::<f64>::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => scaled.a[(i, j)],
+        (true, false) => -scaled.g[(i, j - n)],
+        (false, true) => -scaled.q[(i - n, j)],
+        (false, false) => -scaled.a[(j - n, i - n)],
+    });
+    let mut schur = complex_schur(h.as_ref())?;
+    let tolerance = options.imaginary_axis_tolerance * h.norm_l2();
+    if let Some(eigenvalue) = schur
+        .eigenvalues()
+        .into_iter()
+        .filter(|l| l.re.abs() <= tolerance)
+        .min_by(|x, y| x.re.abs().total_cmp(&y.re.abs()))
+    {
+        return Err(DesignError::ImaginaryAxisEigenvalue {
+            eigenvalue,
+            tolerance,
+        });
+    }
+    let stable = reorder(&mut schur, |l| l.re < 0.0);
+    if stable != n {
+        // Without eigenvalues on the axis a Hamiltonian has n on each side; rounding broke
+        // that symmetry, so the nearest eigenvalue to the axis is reported.
+        let eigenvalue = schur
+            .eigenvalues()
+            .into_iter()
+            .min_by(|x, y| x.re.abs().total_cmp(&y.re.abs()))
+            .unwrap_or(c64::new(0.0, 0.0));
+        return Err(DesignError::ImaginaryAxisEigenvalue {
+            eigenvalue,
+            tolerance,
+        });
+    }
+    let z = &schur.z;
+    let u1 = z.as_ref().submatrix(0, 0, n, n);
+    let u2 = z.as_ref().submatrix(n, 0, n, n);
+    let sigma = u1
+        .singular_values()
+        .map_err(|_| DesignError::NoConvergence {
+            what: "singular value decomposition",
+        })?;
+    let s_max = sigma.iter().copied().fold(0.0_f64, f64::max);
+    let s_min = sigma.iter().copied().fold(f64::INFINITY, f64::min);
+    let basis_rcond = if s_max > 0.0 { s_min / s_max } else { 0.0 };
+    if !(basis_rcond > f64::EPSILON) {
+        return Err(DesignError::Singular {
+            what: "U1",
+            rcond: basis_rcond,
+        });
+    }
+    // X U1 = U2 with X Hermitian: U1ᴴ X = U2ᴴ.
+    use faer::linalg::solvers::Solve;
+    let x_c = u1.adjoint().partial_piv_lu().solve(u2.adjoint().to_owned());
+    let x_hat = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (x_c[(i, j)].re + x_c[(j, i)].re));
+    let x0 = symmetrise(scaled.unscale(x_hat.as_ref()).as_ref());
+    crate::dense::check_finite("X", x0.as_ref())?;
+    let (_, schur_relative_residual) = residual(a, g.as_ref(), q, x0.as_ref());
+    let (x, relative_residual, refinement_steps) =
+        newton(a, g.as_ref(), q, x0, options.refinement_steps)?;
+    let gain = &checked.r_inv_bt * &x;
+    let closed = a - b * &gain;
+    let closed_loop_poles = eigenvalues(closed.as_ref())?;
+    if let Some(worst) = closed_loop_poles
+        .iter()
+        .map(|l| l.re)
+        .max_by(f64::total_cmp)
+        .filter(|re| *re >= 0.0)
+    {
+        return Err(DesignError::NoStabilisingSolution {
+            max_real_part: worst,
+        });
+    }
+    let (inverse_separation, condition_estimate) = condition(a, g.as_ref(), q, x.as_ref())?;
+    Ok(CareSolution {
+        x,
+        gain,
+        closed_loop_poles,
+        relative_residual,
+        schur_relative_residual,
+        refinement_steps,
+        condition_estimate,
+        inverse_separation,
+        basis_rcond,
+    })
+}

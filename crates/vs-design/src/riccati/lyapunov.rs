@@ -1,0 +1,130 @@
+//! Lyapunov equations `Aᵀ Z + Z A = F` and their adjoints `A Z + Z Aᵀ = F` by the method of
+//! Bartels and Stewart (Comm. ACM 15(9), 1972): with the complex Schur form `A = U T Uᴴ` the
+//! equation becomes `Tᴴ Y + Y T = Uᴴ F U`, solved column by column by triangular
+//! substitution, and `Z = U Y Uᴴ`.
+//!
+//! These solves are the inner step of the Newton refinement of a Riccati solution
+//! (Kleinman, IEEE TAC 13(1), 1968) and of the estimate of `‖Ω⁻¹‖` for its condition number.
+
+use faer::{Mat, MatRef, c64};
+
+use super::schur::ComplexSchur;
+use crate::DesignError;
+
+/// Which of the two equations to solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Side {
+    /// `Aᵀ Z + Z A = F`.
+    Transposed,
+    /// `A Z + Z Aᵀ = F`.
+    Direct,
+}
+
+/// Solves the Lyapunov equation of `side` for the real matrix whose Schur form is `schur`.
+///
+/// A denominator `λ̄_i + λ_j` (or `λ_i + λ̄_j`) below `tiny` means the operator is singular
+/// (two eigenvalues mirror each other across the imaginary axis): `Singular` naming
+/// `what`.
+pub(crate) fn solve(
+    schur: &ComplexSchur,
+    f: MatRef<'_, f64>,
+    side: Side,
+    what: &'static str,
+) -> Result<Mat<f64>, DesignError> {
+    let n = f.nrows();
+    let t = &schur.t;
+    let u = &schur.z;
+    let fc = Mat::<c64>::from_fn(n, n, |i, j| c64::new(f[(i, j)], 0.0));
+    let rhs = u.adjoint() * &fc * u;
+    let scale = t.as_ref().norm_max().max(f64::MIN_POSITIVE);
+    let tiny = f64::EPSILON * scale;
+    let mut y = Mat::<c64>::zeros(n, n);
+    let mut worst = f64::INFINITY;
+    match side {
+        Side::Transposed => {
+            // (Tᴴ + t_jj I) y_j = rhs_j − Σ_{k<j} y_k t_kj, forward substitution.
+            for j in 0..n {
+                for i in 0..n {
+                    let mut r = rhs[(i, j)];
+                    for k in 0..j {
+                        r -= y[(i, k)] * t[(k, j)];
+                    }
+                    for l in 0..i {
+                        r -= t[(l, i)].conj() * y[(l, j)];
+                    }
+                    let den = t[(i, i)].conj() + t[(j, j)];
+                    worst = worst.min(den.norm());
+                    y[(i, j)] = r / den;
+                }
+            }
+        }
+        Side::Direct => {
+            // (T + t̄_jj I) w_j = rhs_j − Σ_{k>j} t̄_jk w_k, backward substitution.
+            for j in (0..n).rev() {
+                for i in (0..n).rev() {
+                    let mut r = rhs[(i, j)];
+                    for k in j + 1..n {
+                        r -= y[(i, k)] * t[(j, k)].conj();
+                    }
+                    for l in i + 1..n {
+                        r -= t[(i, l)] * y[(l, j)];
+                    }
+                    let den = t[(i, i)] + t[(j, j)].conj();
+                    worst = worst.min(den.norm());
+                    y[(i, j)] = r / den;
+                }
+            }
+        }
+    }
+    if !(worst > tiny) {
+        return Err(DesignError::Singular {
+            what,
+            rcond: worst / scale,
+        });
+    }
+    let zc = u * &y * u.adjoint();
+    Ok(Mat::from_fn(n, n, |i, j| zc[(i, j)].re))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::schur::complex_schur;
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn both_sides_solve_their_equation() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for n in [1usize, 2, 6, 30] {
+            // A stable A: a random matrix shifted left of the imaginary axis.
+            let mut a = Mat::<f64>::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0));
+            for i in 0..n {
+                a[(i, i)] -= n as f64;
+            }
+            let f = Mat::<f64>::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0));
+            let s = complex_schur(a.as_ref()).unwrap();
+            let z = solve(&s, f.as_ref(), Side::Transposed, "test").unwrap();
+            let r = a.transpose() * &z + &z * &a - &f;
+            assert!(r.norm_l2() < 1e-13 * f.norm_l2() * n as f64, "n = {n}");
+            let w = solve(&s, f.as_ref(), Side::Direct, "test").unwrap();
+            let r = &a * &w + &w * a.transpose() - &f;
+            assert!(r.norm_l2() < 1e-13 * f.norm_l2() * n as f64, "n = {n}");
+        }
+    }
+
+    #[test]
+    fn mirrored_eigenvalues_make_the_operator_singular() {
+        let a = Mat::<f64>::from_fn(2, 2, |i, j| match (i, j) {
+            (0, 0) => 1.0,
+            (1, 1) => -1.0,
+            _ => 0.0,
+        });
+        let s = complex_schur(a.as_ref()).unwrap();
+        let f = Mat::<f64>::identity(2, 2);
+        assert!(matches!(
+            solve(&s, f.as_ref(), Side::Transposed, "Ω"),
+            Err(DesignError::Singular { what: "Ω", .. })
+        ));
+    }
+}
