@@ -218,7 +218,9 @@ pub enum DesignError {
     #[error("the Rosenbrock pencil is singular: every complex number is an invariant zero")]
     DegenerateZeros,
     /// A matrix that must be symmetric is not.
-    #[error("{what} must be symmetric: max |M_ij − M_ji| = {asymmetry:.3e} exceeds {tolerance:.3e}")]
+    #[error(
+        "{what} must be symmetric: max |M_ij − M_ji| = {asymmetry:.3e} exceeds {tolerance:.3e}"
+    )]
     NotSymmetric {
         /// Which matrix (e.g. `Q`, `R`).
         what: &'static str,
@@ -228,7 +230,9 @@ pub enum DesignError {
         tolerance: f64,
     },
     /// A weight that must be positive semidefinite has a negative eigenvalue.
-    #[error("{what} must be positive semidefinite: eigenvalue {min_eigenvalue:.3e} is below −{tolerance:.3e}")]
+    #[error(
+        "{what} must be positive semidefinite: eigenvalue {min_eigenvalue:.3e} is below −{tolerance:.3e}"
+    )]
     NotPositiveSemidefinite {
         /// Which matrix.
         what: &'static str,
@@ -238,7 +242,9 @@ pub enum DesignError {
         tolerance: f64,
     },
     /// A weight that must be positive definite is not (numerically).
-    #[error("{what} must be positive definite: smallest eigenvalue {min_eigenvalue:.3e} is not above {tolerance:.3e}")]
+    #[error(
+        "{what} must be positive definite: smallest eigenvalue {min_eigenvalue:.3e} is not above {tolerance:.3e}"
+    )]
     NotPositiveDefinite {
         /// Which matrix.
         what: &'static str,
@@ -250,15 +256,30 @@ pub enum DesignError {
     /// The Hamiltonian of a Riccati equation has an eigenvalue on the imaginary axis, so no
     /// stabilising solution exists (typically a mode of A on the axis that the weight Q does
     /// not see).
-    #[error("the Hamiltonian has eigenvalue {eigenvalue} on the imaginary axis (|Re λ| ≤ {tolerance:.3e}); no stabilising solution exists")]
+    #[error(
+        "the Hamiltonian has eigenvalue {eigenvalue} on the imaginary axis (|Re λ| ≤ {tolerance:.3e}); no stabilising solution exists"
+    )]
     ImaginaryAxisEigenvalue {
         /// The eigenvalue closest to the axis.
         eigenvalue: Complex64,
         /// The tolerance on |Re λ| applied.
         tolerance: f64,
     },
+    /// The computed spectrum of a Hamiltonian is not split n / n by the imaginary axis: rounding
+    /// (typically of a badly scaled, unbalanced equation) has broken its symmetry.
+    #[error(
+        "the computed Hamiltonian has {stable} stable eigenvalues, not {n_states}; rescale the equation or enable balancing"
+    )]
+    HamiltonianSplit {
+        /// Eigenvalues found in the open left half-plane.
+        stable: usize,
+        /// The number n required.
+        n_states: usize,
+    },
     /// A computed Riccati solution does not stabilise the closed loop.
-    #[error("the Riccati solution is not stabilising: a closed-loop pole has real part {max_real_part:.3e}")]
+    #[error(
+        "the Riccati solution is not stabilising: a closed-loop pole has real part {max_real_part:.3e}"
+    )]
     NoStabilisingSolution {
         /// The largest real part of the closed-loop poles.
         max_real_part: f64,

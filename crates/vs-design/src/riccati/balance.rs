@@ -11,8 +11,15 @@
 //! - a scalar `X = α X̂` that equalises `‖α G̃‖` and `‖Q̃ / α‖` (the norm scaling advised by
 //!   Petkov, Christov and Konstantinov, *Computational Methods for Linear Control Systems*,
 //!   1991).
+//!
+//! The same Parlett–Reinsch balancing of a plain matrix serves the eigenvalues of a closed
+//! loop, which are as badly scaled as the data (faer's eigenvalue routine does not balance).
 
 use faer::{Col, Mat, MatRef};
+use num_complex::Complex64;
+
+use crate::DesignError;
+use crate::dense::eigenvalues;
 
 /// Sweeps of the balancing loop at most.
 const MAX_SWEEPS: usize = 30;
@@ -100,4 +107,37 @@ pub(crate) fn scale(
         d,
         alpha,
     }
+}
+
+/// Eigenvalues of a real square matrix after an exact diagonal balancing `D⁻¹ M D`
+/// (Parlett and Reinsch), sorted as [`crate::dense::eigenvalues`] sorts them.
+pub(crate) fn balanced_eigenvalues(m: MatRef<'_, f64>) -> Result<Vec<Complex64>, DesignError> {
+    let n = m.nrows();
+    let mut d = Col::<f64>::from_fn(n, |_| 1.0);
+    for _ in 0..MAX_SWEEPS {
+        let mut changed = false;
+        for i in 0..n {
+            let mut row = 0.0;
+            let mut col = 0.0;
+            for j in 0..n {
+                if j != i {
+                    row += m[(i, j)].abs() * d[j] / d[i];
+                    col += m[(j, i)].abs() * d[i] / d[j];
+                }
+            }
+            if row == 0.0 || col == 0.0 {
+                continue;
+            }
+            let f = power_of_two((row / col).sqrt());
+            if f != 1.0 && row / f + col * f < 0.95 * (row + col) {
+                d[i] *= f;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    let balanced = Mat::from_fn(n, n, |i, j| m[(i, j)] * d[j] / d[i]);
+    eigenvalues(balanced.as_ref())
 }

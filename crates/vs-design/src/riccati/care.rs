@@ -2,17 +2,16 @@
 //! Hamiltonian, `X = U2 U1⁻¹`, Newton refinement and the figures of the result (Laub, IEEE TAC
 //! 24(6), 1979; see the module docs of [`crate::riccati`]).
 
-use faer::{Mat, MatRef, c64};
+use faer::{Mat, MatRef};
 use num_complex::Complex64;
 
-use super::balance::scale;
+use super::CareOptions;
+use super::balance::{balanced_eigenvalues, scale};
 use super::input::check;
 use super::refine::{condition, newton, residual, symmetrise};
 use super::schur::{complex_schur, reorder};
-use super::CareOptions;
 use crate::DesignError;
 use crate::controllability::kalman_decomposition;
-use crate::dense::eigenvalues;
 
 /// The stabilising solution X of a CARE and the figures that say how good it is.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,8 +36,8 @@ impl CareSolution {
     pub fn gain(&self) -> MatRef<'_, f64> {
         self.gain.as_ref()
     }
-    /// The eigenvalues of `A − B R⁻¹ Bᵀ X`, recomputed from that matrix, sorted; all in the
-    /// open left half-plane.
+    /// The eigenvalues of `A − B R⁻¹ Bᵀ X`, recomputed from that matrix (after an exact
+    /// diagonal balancing), sorted; all in the open left half-plane.
     pub fn closed_loop_poles(&self) -> &[Complex64] {
         &self.closed_loop_poles
     }
@@ -79,7 +78,8 @@ impl CareSolution {
 /// R; [`DesignError::NotPositiveSemidefinite`] for Q; [`DesignError::NotPositiveDefinite`]
 /// for R; [`DesignError::Unstabilisable`] when an uncontrollable mode of (A, B) has
 /// `Re λ ≥ 0`; [`DesignError::ImaginaryAxisEigenvalue`] when the Hamiltonian has an eigenvalue
-/// on (or within the tolerance of) the imaginary axis; [`DesignError::Singular`] (`"U1"`)
+/// on (or within the tolerance of) the imaginary axis; [`DesignError::HamiltonianSplit`] when
+/// rounding breaks the symmetry of the computed Hamiltonian spectrum (seen without balancing); [`DesignError::Singular`] (`"U1"`)
 /// and [`DesignError::NoStabilisingSolution`] if the computed subspace does not give a
 /// stabilising X (no finite input passing the earlier checks is known to reach them).
 pub fn solve_care(
@@ -124,16 +124,9 @@ pub fn solve_care(
     }
     let stable = reorder(&mut schur, |l| l.re < 0.0);
     if stable != n {
-        // Without eigenvalues on the axis a Hamiltonian has n on each side; rounding broke
-        // that symmetry, so the nearest eigenvalue to the axis is reported.
-        let eigenvalue = schur
-            .eigenvalues()
-            .into_iter()
-            .min_by(|x, y| x.re.abs().total_cmp(&y.re.abs()))
-            .unwrap_or(c64::new(0.0, 0.0));
-        return Err(DesignError::ImaginaryAxisEigenvalue {
-            eigenvalue,
-            tolerance,
+        return Err(DesignError::HamiltonianSplit {
+            stable,
+            n_states: n,
         });
     }
     let z = &schur.z;
@@ -147,7 +140,7 @@ pub fn solve_care(
     let s_max = sigma.iter().copied().fold(0.0_f64, f64::max);
     let s_min = sigma.iter().copied().fold(f64::INFINITY, f64::min);
     let basis_rcond = if s_max > 0.0 { s_min / s_max } else { 0.0 };
-    if !(basis_rcond > f64::EPSILON) {
+    if basis_rcond.is_nan() || basis_rcond <= f64::EPSILON {
         return Err(DesignError::Singular {
             what: "U1",
             rcond: basis_rcond,
@@ -164,7 +157,7 @@ pub fn solve_care(
         newton(a, g.as_ref(), q, x0, options.refinement_steps)?;
     let gain = &checked.r_inv_bt * &x;
     let closed = a - b * &gain;
-    let closed_loop_poles = eigenvalues(closed.as_ref())?;
+    let closed_loop_poles = balanced_eigenvalues(closed.as_ref())?;
     if let Some(worst) = closed_loop_poles
         .iter()
         .map(|l| l.re)

@@ -93,7 +93,7 @@ pub(crate) fn check(
         });
     }
     let (r_min, r_max) = extreme_eigenvalues("R", r)?;
-    if !(r_min > options.definiteness_tolerance * r_max) {
+    if r_min.is_nan() || r_min <= options.definiteness_tolerance * r_max {
         return Err(DesignError::NotPositiveDefinite {
             what: "R",
             min_eigenvalue: r_min,

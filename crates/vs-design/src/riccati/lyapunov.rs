@@ -76,7 +76,7 @@ pub(crate) fn solve(
             }
         }
     }
-    if !(worst > tiny) {
+    if worst.is_nan() || worst <= tiny {
         return Err(DesignError::Singular {
             what,
             rcond: worst / scale,

@@ -81,7 +81,7 @@ pub(crate) fn newton(
         };
         let candidate = symmetrise((&x + &delta).as_ref());
         let (cand_res, cand_rel) = residual(a, g, q, candidate.as_ref());
-        if !(cand_rel < relative) {
+        if cand_rel.is_nan() || cand_rel >= relative {
             break;
         }
         x = candidate;

@@ -273,7 +273,10 @@ mod tests {
             let mut s = complex_schur(m.as_ref()).unwrap();
             assert!(reconstruction_error(&m, &s) < 1e-13 * n as f64, "n = {n}");
             let stable = reorder(&mut s, |l| l.re < 0.0);
-            assert!(reconstruction_error(&m, &s) < 1e-13 * n as f64, "n = {n} reordered");
+            assert!(
+                reconstruction_error(&m, &s) < 1e-13 * n as f64,
+                "n = {n} reordered"
+            );
             let ev = s.eigenvalues();
             assert!(ev.iter().take(stable).all(|l| l.re < 0.0));
             assert!(ev.iter().skip(stable).all(|l| l.re >= 0.0));
