@@ -11,6 +11,8 @@
 //!   refinement, residual and condition figures) and the LQ regulator.
 //! - [`regular_form`]: the Utkin–Young regular form `MB = [0; B2]` (QR-based or user-given M).
 //! - [`switching_surface`]: switching-surface design by regular-form pole assignment.
+//! - [`quadratic_surface`]: the switching surface minimising `∫ xᵀQx dt` over the sliding
+//!   motion (Utkin–Young), through the regular form and a reduced Riccati equation.
 //! - [`sliding`]: equivalent-control dynamics and sliding eigenvalues of any switching matrix C.
 //! - [`model_following`]: Erzberger's perfect model-following conditions with residuals.
 //! - [`zeros`]: invariant zeros (Rosenbrock pencil, and the zero dynamics as a cross-check).
@@ -37,6 +39,7 @@ mod error;
 pub mod expm;
 pub mod model_following;
 pub mod placement;
+pub mod quadratic_surface;
 pub mod regular_form;
 pub mod riccati;
 pub mod sliding;

@@ -14,6 +14,8 @@ mod placement_errors;
 mod placement_random;
 mod placement_reference;
 mod placement_reference_data;
+mod quadratic_surface;
+mod quadratic_surface_reference_data;
 mod regular_form_props;
 mod riccati_errors;
 mod riccati_reference;
