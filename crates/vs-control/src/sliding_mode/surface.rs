@@ -10,6 +10,7 @@
 use faer::{Mat, MatRef};
 use nalgebra::{SMatrix, SVector};
 use vs_design::dense::{from_static, to_static};
+use vs_design::quadratic_surface::{QuadraticSurfaceOptions, design_quadratic_surface};
 use vs_design::sliding::{SlidingAnalysis, sliding_mode_analysis};
 use vs_design::switching_surface::{SwitchingSurfaceOptions, design_switching_surface};
 use vs_design::{Complex64, StateSpace};
@@ -75,6 +76,21 @@ impl SwitchingMatrix {
         options: &SwitchingSurfaceOptions,
     ) -> Result<Self, ControlError> {
         let surface = design_switching_surface(plant.a(), plant.b(), poles, options)?;
+        Self::new(plant, surface.c())
+    }
+
+    /// Designs C by quadratic minimisation (`vs_design::quadratic_surface`): the surface whose
+    /// sliding motion minimises `∫ xᵀ Q x dt` (Utkin and Young 1978), and checks it.
+    ///
+    /// # Errors
+    /// `Design(…)` with the refusals of `design_quadratic_surface` (e.g. `Q22` not positive
+    /// definite); then as [`SwitchingMatrix::new`].
+    pub fn quadratic(
+        plant: &StateSpace,
+        q: MatRef<'_, f64>,
+        options: &QuadraticSurfaceOptions,
+    ) -> Result<Self, ControlError> {
+        let surface = design_quadratic_surface(plant.a(), plant.b(), q, options)?;
         Self::new(plant, surface.c())
     }
 

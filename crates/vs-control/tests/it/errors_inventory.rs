@@ -604,6 +604,24 @@ mod sliding_mode_refusals {
             SwitchingMatrix::from_real_poles(&p, &[-1.0, -2.0]),
             Err(ControlError::Design(DesignError::PoleCountMismatch { .. }))
         ));
+        assert!(matches!(
+            SwitchingMatrix::quadratic(
+                &p,
+                faer::Mat::<f64>::zeros(2, 2).as_ref(),
+                &vs_design::quadratic_surface::QuadraticSurfaceOptions::default()
+            ),
+            Err(ControlError::Design(DesignError::NotPositiveDefinite {
+                what: "Q22",
+                ..
+            }))
+        ));
+        let quadratic = SwitchingMatrix::quadratic(
+            &p,
+            faer::Mat::<f64>::identity(2, 2).as_ref(),
+            &vs_design::quadratic_surface::QuadraticSurfaceOptions::default(),
+        )
+        .unwrap();
+        assert!(quadratic.sliding_eigenvalues().iter().all(|l| l.re < 0.0));
         let c = SwitchingMatrix::from_real_poles(&p, &[-1.0]).unwrap();
         assert!(matches!(
             c.linear_surface::<1, 3>(),

@@ -9,6 +9,7 @@
 )]
 
 mod errors_inventory;
+mod lq_surface_example;
 mod numerical_limits;
 mod placement_errors;
 mod placement_random;
