@@ -26,10 +26,11 @@
 //!
 //! ```
 //! use vs_control::LoopMeasurement;
+//! use vs_control::sliding_mode::SwitchingFunction;
 //! use vs_design::{StateSpace, dense::from_rows};
 //! use vs_sim::adapters::FnControllerWithDiagnostics;
 //! use vs_sim::closed_loop::{ClosedLoop, RunOptions};
-//! use vs_sim::metrics::{SlidingMetricsConfig, sliding_metrics};
+//! use vs_sim::metrics::{SlidingMetricsOptions, sliding_metrics};
 //! use vs_sim::nalgebra::SVector;
 //!
 //! let sys = StateSpace::from_pair(
@@ -40,7 +41,7 @@
 //! let relay = FnControllerWithDiagnostics::new(0.01, ["S"], |m: &LoopMeasurement<0, 2, 0>, s: &mut [f64]| {
 //!     let y = m.measured_output;
 //!     s.fill(y[0] + y[1]);
-//!     SVector::<f64, 1>::new(-(y[0] + y[1]).signum())
+//!     SVector::<f64, 1>::new(-SwitchingFunction::Sign.apply(y[0] + y[1]))
 //! })?;
 //! let mut sim = ClosedLoop::builder_from_state_space(&sys, 0.001, relay)?
 //!     .initial_state(SVector::from([1.0, 0.0]))
@@ -48,13 +49,14 @@
 //! let run = sim.run_result(&RunOptions::new(3.0))?;
 //! let s = run.diagnostics.column("S").unwrap_or_default();
 //! let u = run.actuator_outputs.channel(0).unwrap_or_default();
-//! let m = sliding_metrics(&run.time, s, &u, &SlidingMetricsConfig { band: 0.02, window: 0.1 })?;
+//! let m = sliding_metrics(&run.time, s, &u, &SlidingMetricsOptions::new(0.02, 0.1))?;
 //! // Reaching at √3 − 1 ≈ 0.732 s in continuous time.
 //! assert!((m.reaching_time.unwrap() - 0.72).abs() < 0.02);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-pub mod adapters;
+/// Controllers from closures (defined in vs-control, beside the trait).
+pub use vs_control::adapters;
 pub mod closed_loop;
 pub mod elements;
 mod error;

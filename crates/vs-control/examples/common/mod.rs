@@ -16,10 +16,9 @@ use vs_design::StateSpace;
 use vs_design::dense::from_rows;
 use vs_plant::models::b747::{B747Lateral, LateralOutput};
 use vs_plant::nonlinear::Saturation;
-use vs_sim::closed_loop::{ClosedLoop, RunConfig};
-use vs_sim::elements::Passthrough;
-use vs_sim::metrics::{SlidingMetricsConfig, sliding_metrics, tracking_metrics};
-use vs_sim::propagator::{ExactZoh, NoBlock};
+use vs_sim::closed_loop::{ClosedLoop, RunOptions};
+use vs_sim::metrics::{SlidingMetricsOptions, sliding_metrics, tracking_metrics};
+use vs_sim::propagator::ExactZoh;
 use vs_sim::signals::{LoadDisturbance, Signal};
 use vs_sim::trace::Trace;
 
@@ -84,7 +83,7 @@ fn summarise(
         t,
         &s,
         trace.column("u1")?,
-        &SlidingMetricsConfig { band, window: 0.1 },
+        &SlidingMetricsOptions::new(band, 0.1),
     )?;
     let reaching_time = metrics.reaching_time.unwrap_or(f64::INFINITY);
     let max_after = metrics.sliding_band.unwrap_or(f64::INFINITY);
@@ -128,7 +127,7 @@ pub(crate) fn cart_pole_model() -> Result<StateSpace, Box<dyn Error>> {
 pub(crate) fn cart_pole() -> Result<ExampleRun, Box<dyn Error>> {
     let sys = cart_pole_model()?;
     let (h, sample_period, horizon) = (2.5e-4, 1e-3, 5.0);
-    let surface = SwitchingMatrix::from_real_poles(&sys, &[-2.0, -3.0, -4.0])?;
+    let surface = SwitchingMatrix::from_poles(&sys, &[-2.0, -3.0, -4.0], &Default::default())?;
     let direction = sys.b().to_owned();
     let uncertainty = MatchedUncertainty::from_disturbance(&sys, direction.as_ref(), 1.5)?;
     let x0 = Vector4::new(0.0, 0.0, 0.2, 0.0);
@@ -141,28 +140,17 @@ pub(crate) fn cart_pole() -> Result<ExampleRun, Box<dyn Error>> {
     let band = 3.0 * k_max * sample_period;
     let reaching_time_bound = design.reaching_time_bound(&[s0]) + sample_period;
     let b_column = SVector::<f64, 4>::from_fn(|i, _| direction[(i, 0)]);
-    let mut sim = ClosedLoop {
-        plant: ExactZoh::<4, 1, 4>::from_state_space(
-            "cart-pole",
-            &sys.with_output(faer::Mat::identity(4, 4), faer::Mat::zeros(4, 1))?,
-            h,
-        )?,
-        plant_initial: x0,
-        model: NoBlock::new(h)?,
-        model_initial: SVector::zeros(),
-        reference: [],
-        disturbances: vec![LoadDisturbance::new(
+    // The loop builder: plant, controller and initial state, then the parts that differ
+    // from its defaults (a disturbance, a saturating actuator).
+    let mut sim = ClosedLoop::builder_from_state_space(&sys, h, design.controller::<4, 1>()?)?
+        .initial_state(x0)
+        .disturbance(LoadDisturbance::new(
             b_column,
             Signal::step(1.0, 0.0, 1.0)?,
-        )?],
-        actuator: [Saturation::new(-20.0, 20.0)?],
-        sensor: Passthrough,
-        controller: design.controller()?,
-    };
-    let trace = sim.run(&RunConfig {
-        horizon,
-        decimation: 1,
-    })?;
+        )?)
+        .actuator(Saturation::new(-20.0, 20.0)?)
+        .build()?;
+    let trace = sim.run(&RunOptions::new(horizon))?;
     let (reaching_time, max_abs_s_after_reaching, final_state_norm, peak_abs_u) =
         summarise(&trace, 4, 1, band)?;
     Ok(ExampleRun {
@@ -189,7 +177,7 @@ pub(crate) fn mimo_regulator() -> Result<ExampleRun, Box<dyn Error>> {
         ])
         .build()?;
     let (h, sample_period, horizon) = (1e-3, 1e-2, 10.0);
-    let surface = SwitchingMatrix::from_real_poles(&sys, &[-1.0, -1.5])?;
+    let surface = SwitchingMatrix::from_poles(&sys, &[-1.0, -1.5], &Default::default())?;
     let options = SlidingModeOptions::new(sample_period, ReachingLaw::constant_rate(0.05)?)
         .with_switching(SwitchingFunction::unit_vector(0.0)?);
     let design = design_regulator(&sys, &surface, &options)?;
@@ -199,21 +187,10 @@ pub(crate) fn mimo_regulator() -> Result<ExampleRun, Box<dyn Error>> {
     let k_max = design.switching_gain().at(x0.norm());
     let band = 3.0 * k_max * sample_period;
     let reaching_time_bound = design.reaching_time_bound(s0.as_slice()) + sample_period;
-    let mut sim = ClosedLoop {
-        plant: ExactZoh::<4, 2, 4>::from_state_space("747", &sys, h)?,
-        plant_initial: x0,
-        model: NoBlock::new(h)?,
-        model_initial: SVector::zeros(),
-        reference: [],
-        disturbances: Vec::new(),
-        actuator: Passthrough,
-        sensor: Passthrough,
-        controller: design.controller()?,
-    };
-    let trace = sim.run(&RunConfig {
-        horizon,
-        decimation: 1,
-    })?;
+    let mut sim = ClosedLoop::builder_from_state_space(&sys, h, design.controller::<4, 2>()?)?
+        .initial_state(x0)
+        .build()?;
+    let trace = sim.run(&RunOptions::new(horizon))?;
     let (reaching_time, max_abs_s_after_reaching, final_state_norm, peak_abs_u) =
         summarise(&trace, 4, 2, band)?;
     Ok(ExampleRun {
@@ -243,7 +220,7 @@ pub(crate) fn tracking() -> Result<ExampleRun, Box<dyn Error>> {
         from_rows("B_r", &[&[0.0], &[wn * wn]])?,
     )?;
     let (h, sample_period, horizon) = (2.5e-4, 1e-3, 5.0);
-    let surface = IntegralSurfaceDesign::from_real_poles(&sys, &[-10.0, -12.0])?;
+    let surface = IntegralSurfaceDesign::from_poles(&sys, &[-10.0, -12.0], &Default::default())?;
     let direction = sys.b().to_owned();
     let uncertainty = MatchedUncertainty::from_disturbance(&sys, direction.as_ref(), 0.6)?;
     let options = SlidingModeOptions::new(sample_period, ReachingLaw::constant_rate(0.2)?)
@@ -256,24 +233,18 @@ pub(crate) fn tracking() -> Result<ExampleRun, Box<dyn Error>> {
     let options = options.with_switching(SwitchingFunction::boundary_layer(band)?);
     let design = design_integral_tracker(&sys, &reference_model, &surface, &options)?;
     let b_column = Vector2::new(direction[(0, 0)], direction[(1, 0)]);
-    let mut sim = ClosedLoop {
-        plant: ExactZoh::<2, 1, 2>::from_state_space("servo", &sys, h)?,
-        plant_initial: Vector2::zeros(),
-        model: ExactZoh::<2, 1, 2>::from_state_space("reference", &reference_model, h)?,
-        model_initial: Vector2::zeros(),
-        reference: [Signal::sine(1.0, 2.0, 0.0)?],
-        disturbances: vec![LoadDisturbance::new(
+    let mut sim = ClosedLoop::builder_from_state_space(&sys, h, design.controller::<2, 1, 1>()?)?
+        .reference_model(
+            ExactZoh::<2, 1, 2>::from_state_space("reference", &reference_model, h)?,
+            Vector2::zeros(),
+            [Signal::sine(1.0, 2.0, 0.0)?],
+        )
+        .disturbance(LoadDisturbance::new(
             b_column,
             Signal::step(2.0, 0.0, -0.5)?,
-        )?],
-        actuator: Passthrough,
-        sensor: Passthrough,
-        controller: design.controller()?,
-    };
-    let trace = sim.run(&RunConfig {
-        horizon,
-        decimation: 1,
-    })?;
+        )?)
+        .build()?;
+    let trace = sim.run(&RunOptions::new(horizon))?;
     let (reaching_time, max_abs_s_after_reaching, _, peak_abs_u) = summarise(&trace, 2, 1, band)?;
     let t = trace.column("t")?;
     let error: Vec<f64> = trace

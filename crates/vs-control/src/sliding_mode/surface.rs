@@ -10,9 +10,10 @@
 use faer::{Mat, MatRef};
 use nalgebra::{SMatrix, SVector};
 use vs_design::dense::{from_static, to_static};
+use vs_design::quadratic_surface::{QuadraticSurfaceOptions, design_quadratic_surface};
 use vs_design::sliding::{SlidingAnalysis, sliding_mode_analysis};
 use vs_design::switching_surface::{SwitchingSurfaceOptions, design_switching_surface};
-use vs_design::{Complex64, StateSpace};
+use vs_design::{Complex64, PoleSet, StateSpace};
 
 use super::numerics::{check_matrix, input_gain_inverse, spectral_norm};
 use crate::ControlError;
@@ -71,20 +72,26 @@ impl SwitchingMatrix {
     /// [`SwitchingMatrix::new`].
     pub fn from_poles(
         plant: &StateSpace,
-        poles: &[Complex64],
+        poles: &(impl PoleSet + ?Sized),
         options: &SwitchingSurfaceOptions,
     ) -> Result<Self, ControlError> {
         let surface = design_switching_surface(plant.a(), plant.b(), poles, options)?;
         Self::new(plant, surface.c())
     }
 
-    /// As [`SwitchingMatrix::from_poles`] for real poles, with the default surface options.
+    /// Designs C by quadratic minimisation (`vs_design::quadratic_surface`): the surface whose
+    /// sliding motion minimises `∫ xᵀ Q x dt` (Utkin and Young 1978), and checks it.
     ///
     /// # Errors
-    /// As [`SwitchingMatrix::from_poles`].
-    pub fn from_real_poles(plant: &StateSpace, poles: &[f64]) -> Result<Self, ControlError> {
-        let poles: Vec<Complex64> = poles.iter().map(|&p| Complex64::new(p, 0.0)).collect();
-        Self::from_poles(plant, &poles, &SwitchingSurfaceOptions::default())
+    /// `Design(…)` with the refusals of `design_quadratic_surface` (e.g. `Q22` not positive
+    /// definite); then as [`SwitchingMatrix::new`].
+    pub fn quadratic(
+        plant: &StateSpace,
+        q: MatRef<'_, f64>,
+        options: &QuadraticSurfaceOptions,
+    ) -> Result<Self, ControlError> {
+        let surface = design_quadratic_surface(plant.a(), plant.b(), q, options)?;
+        Self::new(plant, surface.c())
     }
 
     /// The switching matrix C (m×n).

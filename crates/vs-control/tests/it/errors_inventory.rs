@@ -601,10 +601,28 @@ mod sliding_mode_refusals {
             Err(ControlError::SingularSurfaceInput { what: "C B", .. })
         ));
         assert!(matches!(
-            SwitchingMatrix::from_real_poles(&p, &[-1.0, -2.0]),
+            SwitchingMatrix::from_poles(&p, &[-1.0, -2.0], &Default::default()),
             Err(ControlError::Design(DesignError::PoleCountMismatch { .. }))
         ));
-        let c = SwitchingMatrix::from_real_poles(&p, &[-1.0]).unwrap();
+        assert!(matches!(
+            SwitchingMatrix::quadratic(
+                &p,
+                faer::Mat::<f64>::zeros(2, 2).as_ref(),
+                &vs_design::quadratic_surface::QuadraticSurfaceOptions::default()
+            ),
+            Err(ControlError::Design(DesignError::NotPositiveDefinite {
+                what: "Q22",
+                ..
+            }))
+        ));
+        let quadratic = SwitchingMatrix::quadratic(
+            &p,
+            faer::Mat::<f64>::identity(2, 2).as_ref(),
+            &vs_design::quadratic_surface::QuadraticSurfaceOptions::default(),
+        )
+        .unwrap();
+        assert!(quadratic.sliding_eigenvalues().iter().all(|l| l.re < 0.0));
+        let c = SwitchingMatrix::from_poles(&p, &[-1.0], &Default::default()).unwrap();
         assert!(matches!(
             c.linear_surface::<1, 3>(),
             Err(ControlError::Design(DesignError::DimensionMismatch {
@@ -684,7 +702,7 @@ mod sliding_mode_refusals {
             Err(ControlError::GainLimitTooLow { .. })
         ));
         // The same refusal through a design: ‖C B‖ = 2, 1 + 2 (1 · 1 + 1) = 5 > 4.
-        let c = SwitchingMatrix::from_real_poles(&p, &[-1.0]).unwrap();
+        let c = SwitchingMatrix::from_poles(&p, &[-1.0], &Default::default()).unwrap();
         let limited = options()
             .with_uncertainty(u)
             .with_gain_limit(4.0, Some(1.0));
@@ -752,7 +770,7 @@ mod sliding_mode_refusals {
             reference_feedforward(&p, &unmatched),
             Err(ControlError::UnmatchedReference { .. })
         ));
-        let c = SwitchingMatrix::from_real_poles(&p, &[-1.0]).unwrap();
+        let c = SwitchingMatrix::from_poles(&p, &[-1.0], &Default::default()).unwrap();
         assert!(matches!(
             design_tracker(&p, &unmatched, &c, &options()),
             Err(ControlError::UnmatchedReference { .. })

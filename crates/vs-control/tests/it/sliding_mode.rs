@@ -15,7 +15,7 @@ use vs_design::dense::{eigenvalues, from_rows, relative_spectrum_distance};
 use vs_design::expm::matrix_exponential;
 use vs_design::sliding::sliding_mode_analysis;
 use vs_design::{Complex64, StateSpace};
-use vs_sim::closed_loop::{ClosedLoop, RunConfig};
+use vs_sim::closed_loop::{ClosedLoop, RunOptions};
 use vs_sim::elements::Passthrough;
 use vs_sim::propagator::{ExactZoh, NoBlock};
 use vs_sim::signals::{LoadDisturbance, Signal};
@@ -47,7 +47,7 @@ fn with_full_state_output(sys: &StateSpace) -> StateSpace {
 fn equivalent_control_leaves_the_designed_sliding_poles() {
     let sys = four_state_two_input();
     let poles = [-1.5, -3.0];
-    let c = SwitchingMatrix::from_real_poles(&sys, &poles).unwrap();
+    let c = SwitchingMatrix::from_poles(&sys, &poles, &Default::default()).unwrap();
     let options = SlidingModeOptions::new(1e-3, ReachingLaw::constant_rate(1.0).unwrap());
     let design = design_regulator(&sys, &c, &options).unwrap();
     // Independent: eig(A + B F_x) with F_x = −(C B)⁻¹ C A is eig((I − B (C B)⁻¹ C) A):
@@ -101,12 +101,7 @@ fn simulated_reaching_time(law: ReachingLaw, sample_period: f64, band: f64) -> f
         sensor: Passthrough,
         controller,
     };
-    let trace = sim
-        .run(&RunConfig {
-            horizon: 5.0,
-            decimation: 1,
-        })
-        .unwrap();
+    let trace = sim.run(&RunOptions::new(5.0)).unwrap();
     let (t, s) = (trace.column("t").unwrap(), trace.column("S1").unwrap());
     t.iter()
         .zip(s)
@@ -143,7 +138,7 @@ fn reaching_times_match_the_closed_forms() {
 #[test]
 fn unit_vector_law_decreases_the_norm_of_s_at_rate_eta() {
     let sys = four_state_two_input();
-    let c = SwitchingMatrix::from_real_poles(&sys, &[-1.0, -2.0]).unwrap();
+    let c = SwitchingMatrix::from_poles(&sys, &[-1.0, -2.0], &Default::default()).unwrap();
     let eta = 0.5;
     let h = 1e-3;
     // A matched disturbance B [0.3 sin 3t, 0.3]ᵀ, bounded by β = 0.3 √2.
@@ -185,12 +180,7 @@ fn unit_vector_law_decreases_the_norm_of_s_at_rate_eta() {
         sensor: Passthrough,
         controller: design.controller().unwrap(),
     };
-    let trace = sim
-        .run(&RunConfig {
-            horizon: 3.0,
-            decimation: 1,
-        })
-        .unwrap();
+    let trace = sim.run(&RunOptions::new(3.0)).unwrap();
     let t = trace.column("t").unwrap();
     let (s1, s2) = (trace.column("S1").unwrap(), trace.column("S2").unwrap());
     let norm: Vec<f64> = s1.iter().zip(s2).map(|(a, b)| a.hypot(*b)).collect();
@@ -218,7 +208,7 @@ fn unit_vector_law_decreases_the_norm_of_s_at_rate_eta() {
 fn integral_surface_starts_at_zero_and_keeps_the_nominal_loop() {
     let sys = four_state_two_input();
     let poles = [-1.0, -1.5, -2.0, -2.5];
-    let surface = IntegralSurfaceDesign::from_real_poles(&sys, &poles).unwrap();
+    let surface = IntegralSurfaceDesign::from_poles(&sys, &poles, &Default::default()).unwrap();
     let h = 1e-3;
     let b = sys.b();
     let direction = Vector4::new(b[(0, 0)], b[(1, 0)], b[(2, 0)], b[(3, 0)]);
@@ -244,11 +234,7 @@ fn integral_surface_starts_at_zero_and_keeps_the_nominal_loop() {
             sensor: Passthrough,
             controller,
         };
-        sim.run(&RunConfig {
-            horizon,
-            decimation: 1,
-        })
-        .unwrap()
+        sim.run(&RunOptions::new(horizon)).unwrap()
     };
     let trace = run(0.4, design.controller().unwrap());
     let s1 = trace.column("S1").unwrap();

@@ -4,11 +4,12 @@
 //! arithmetic on linear data, the trace of `ClosedLoop::run`, and elements composed by hand.
 
 use nalgebra::SVector;
+use vs_control::sliding_mode::SwitchingFunction;
 use vs_control::{Controller, LoopMeasurement};
 use vs_plant::block::{FnBlock, ScalarElement};
 use vs_plant::nonlinear::{Backlash, DeadZone, Saturation};
 use vs_sim::adapters::{FnController, FnControllerWithDiagnostics};
-use vs_sim::closed_loop::{ClosedLoop, RunConfig, RunOptions, RunResult};
+use vs_sim::closed_loop::{ClosedLoop, RunOptions, RunResult};
 use vs_sim::elements::Passthrough;
 use vs_sim::integrator::Integrator;
 use vs_sim::propagator::{ExactZoh, ExplicitBlock, NoBlock, Propagator};
@@ -16,10 +17,7 @@ use vs_sim::signals::{Interpolation, LoadDisturbance, Signal};
 
 use crate::common::{double_integrator, linear, unit_sign_law, unit_sign_loop};
 
-const RUN: RunConfig = RunConfig {
-    horizon: 2.0,
-    decimation: 1,
-};
+const RUN: RunOptions = RunOptions::new(2.0);
 
 #[test]
 fn builder_gives_the_literal_loop_bit_for_bit() {
@@ -56,7 +54,7 @@ impl Controller for Follower {
     }
     fn update(&mut self, m: &Self::Measurement) -> Self::Output {
         self.s = m.model_state[0] - m.measured_output[0];
-        SVector::<f64, 1>::new(2.0 * self.s.signum() + m.reference[0])
+        SVector::<f64, 1>::new(2.0 * SwitchingFunction::Sign.apply(self.s) + m.reference[0])
     }
     fn reset(&mut self) {
         self.s = 0.0;
@@ -144,7 +142,9 @@ fn closure_controllers_equal_the_controller_type() {
     let sys = double_integrator().to_state_space().unwrap();
     // The law of `SignLaw` with c = k = 1, written as a closure.
     let law = FnController::new(period, |m: &LoopMeasurement<0, 2, 0>| {
-        SVector::<f64, 1>::new(-(m.measured_output[0] + m.measured_output[1]).signum())
+        SVector::<f64, 1>::new(
+            -SwitchingFunction::Sign.apply(m.measured_output[0] + m.measured_output[1]),
+        )
     })
     .unwrap();
     let mut sim = ClosedLoop::builder_from_state_space(&sys, h, law)
@@ -171,7 +171,7 @@ fn closure_controllers_equal_the_controller_type() {
         |m: &LoopMeasurement<0, 2, 0>, out: &mut [f64]| {
             let s = m.measured_output[0] + m.measured_output[1];
             out.fill(s);
-            SVector::<f64, 1>::new(-s.signum())
+            SVector::<f64, 1>::new(-SwitchingFunction::Sign.apply(s))
         },
     )
     .unwrap();
@@ -207,7 +207,7 @@ fn run_result_holds_the_trace_columns() {
         controller: Follower { s: 0.0 },
     };
     let options = RunOptions::new(1.0).with_decimation(7);
-    let trace = sim.run(&RunConfig::from(options)).unwrap();
+    let trace = sim.run(&options).unwrap();
     let result = sim.run_result(&options).unwrap();
     assert_eq!(result.len(), trace.len());
     // Each typed channel against the trace column of the same name.
