@@ -156,6 +156,29 @@ pub enum ControlError {
         /// The limit given.
         limit: f64,
     },
+    /// Super-twisting gains that the chosen sufficient condition cannot certify for the stated
+    /// Lipschitz bound L of the perturbation's derivative
+    /// (`docs/derivations/higher-order.md`, eqs (ST.3)–(ST.4)). Any k1 above `required_k1`
+    /// passes with the given k2 when `k2 > required_k2_above`; otherwise k2 must be raised
+    /// first (then `required_k1` is infinite).
+    #[error(
+        "super-twisting gains k1 = {k1}, k2 = {k2} do not meet the {condition} condition for L = {lipschitz_bound}: it needs k2 > {required_k2_above} and k1 above {required_k1}"
+    )]
+    SuperTwistingGainsTooLow {
+        /// The condition checked (`"Levant"` or `"quadratic Lyapunov"`).
+        condition: &'static str,
+        /// The given k1 (gain of `|S|^{1/2} sgn S`).
+        k1: f64,
+        /// The given k2 (gain of the integrated `sgn S`).
+        k2: f64,
+        /// The stated Lipschitz bound L (`|ρ̇| ≤ L`).
+        lipschitz_bound: f64,
+        /// The least k1 the condition admits with this k2 (infinite when k2 ≤ L); the
+        /// Levant condition admits k1 equal to it, the quadratic one only above it.
+        required_k1: f64,
+        /// k2 must exceed this (L for both conditions).
+        required_k2_above: f64,
+    },
     /// A part designed for one plant was given with another (different A or B).
     #[error("the {what} was designed for a different plant (A, B)")]
     PlantMismatch {

@@ -52,6 +52,7 @@
 
 pub mod controller;
 mod error;
+pub mod higher_order;
 pub mod model_following;
 pub mod output_zeroing;
 pub mod sliding_mode;

@@ -19,7 +19,7 @@
 pub mod equivalent_control;
 pub mod gain;
 pub mod integral_surface;
-mod numerics;
+pub(crate) mod numerics;
 pub mod options;
 pub mod reaching_law;
 pub mod regulator;

@@ -1,0 +1,227 @@
+//! The gains k1, k2 of the super-twisting algorithm (Levant 1993) and the two published
+//! sufficient conditions that certify them for a perturbation whose derivative is bounded by
+//! a stated Lipschitz constant L (`docs/derivations/higher-order.md`, eqs (ST.1)–(ST.4)):
+//!
+//! ```text
+//! Ṡ = −k1 |S|^{1/2} sgn S + v + ρ(t),   v̇ = −k2 sgn S,   |ρ̇| ≤ L,
+//!
+//! Levant (1993; 1998, eq. 9):            k2 > L,  k1² ≥ 4 L (k2 + L) / (k2 − L)        (ST.3)
+//! quadratic Lyapunov (Moreno–Osorio 2012): k2 > L,  k1² > 4 (k2 − √(k2² − L²))           (ST.4)
+//! ```
+//!
+//! (ST.4) is the bounded-real form of the algebraic Riccati inequality under which the
+//! quadratic form `V = ζᵀ P ζ`, `ζ = (|S|^{1/2} sgn S, v + ρ)`, of Moreno and Osorio is a
+//! strict Lyapunov function; [`super::lyapunov`] computes such a P and the convergence-time
+//! bound it gives. Neither condition certifies the tuning `k1 = 1.5 √L, k2 = 1.1 L` that
+//! Levant (1998, 2003) recommends from simulation ([`SuperTwistingGains::recommended`]): it
+//! is offered as a tuning, and a design that states L and a condition refuses it.
+
+use crate::ControlError;
+use crate::sliding_mode::numerics::positive;
+
+/// The sufficient condition that certifies super-twisting gains for a Lipschitz bound L.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum GainCondition {
+    /// Levant's condition (ST.3): `k2 > L`, `k1² ≥ 4 L (k2 + L)/(k2 − L)`.
+    Levant,
+    /// The quadratic-Lyapunov condition of Moreno and Osorio (2012) in closed form (ST.4):
+    /// `k2 > L`, `k1² > 4 (k2 − √(k2² − L²))`. Less conservative than (ST.3), and it comes
+    /// with a convergence-time bound ([`super::lyapunov::convergence_time_bound`]).
+    QuadraticLyapunov,
+}
+
+impl GainCondition {
+    /// The name used in [`ControlError::SuperTwistingGainsTooLow`].
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Levant => "Levant",
+            Self::QuadraticLyapunov => "quadratic Lyapunov",
+        }
+    }
+
+    /// The least k1 the condition admits with this k2 for the bound L (infinite when
+    /// `k2 ≤ L`). For [`GainCondition::Levant`] k1 may equal it; for
+    /// [`GainCondition::QuadraticLyapunov`] it must exceed it.
+    pub fn least_k1(&self, k2: f64, lipschitz_bound: f64) -> f64 {
+        let l = lipschitz_bound;
+        if k2 <= l {
+            return f64::INFINITY;
+        }
+        match self {
+            Self::Levant => (4.0 * l * (k2 + l) / (k2 - l)).sqrt(),
+            // k2 − √(k2² − L²) = L² / (k2 + √(k2² − L²)), without cancellation.
+            Self::QuadraticLyapunov => {
+                let root = ((k2 - l) * (k2 + l)).sqrt();
+                2.0 * (l * l / (k2 + root)).sqrt()
+            }
+        }
+    }
+
+    /// Whether (k1, k2) meet the condition for the bound L.
+    pub fn holds(&self, k1: f64, k2: f64, lipschitz_bound: f64) -> bool {
+        let least = self.least_k1(k2, lipschitz_bound);
+        match self {
+            Self::Levant => k1 >= least,
+            Self::QuadraticLyapunov => k1 > least,
+        }
+    }
+}
+
+/// The gains of `Ṡ = −k1 |S|^{1/2} sgn S + v`, `v̇ = −k2 sgn S`: both finite and positive.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SuperTwistingGains {
+    k1: f64,
+    k2: f64,
+}
+
+impl SuperTwistingGains {
+    /// Gains given by the user (not certified for any bound until
+    /// [`SuperTwistingGains::certify`] is called).
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidParameter`] named `"k1"` or `"k2"` for a value that is not
+    /// finite and positive.
+    pub fn new(k1: f64, k2: f64) -> Result<Self, ControlError> {
+        Ok(Self {
+            k1: positive("k1", k1)?,
+            k2: positive("k2", k2)?,
+        })
+    }
+
+    /// Gains designed from the Lipschitz bound L by the chosen condition, with margin:
+    ///
+    /// - [`GainCondition::Levant`]: `k2 = 2 L`, `k1 = √(12 L)` (the least k1 of (ST.3) at
+    ///   `k2 = 2 L`);
+    /// - [`GainCondition::QuadraticLyapunov`]: `k2 = 1.2 L`, `k1 = 2 √(1.2 L)` (`k1² = 4 k2`,
+    ///   where (ST.4) reduces to `k2 > L`).
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidParameter`] named `"lipschitz_bound"` for L not finite and
+    /// positive.
+    pub fn from_lipschitz_bound(
+        lipschitz_bound: f64,
+        condition: GainCondition,
+    ) -> Result<Self, ControlError> {
+        let l = positive("lipschitz_bound", lipschitz_bound)?;
+        let (k1, k2) = match condition {
+            GainCondition::Levant => ((12.0 * l).sqrt(), 2.0 * l),
+            GainCondition::QuadraticLyapunov => (2.0 * (1.2 * l).sqrt(), 1.2 * l),
+        };
+        Self::new(k1, k2)
+    }
+
+    /// Levant's recommended tuning `k1 = 1.5 √L`, `k2 = 1.1 L` (validated by simulation,
+    /// certified by neither condition: (ST.3) needs `k1 ≥ 9.17 √L` and (ST.4)
+    /// `k1 > 1.60 √L` at `k2 = 1.1 L`).
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidParameter`] named `"lipschitz_bound"` for L not finite and
+    /// positive.
+    pub fn recommended(lipschitz_bound: f64) -> Result<Self, ControlError> {
+        let l = positive("lipschitz_bound", lipschitz_bound)?;
+        Self::new(1.5 * l.sqrt(), 1.1 * l)
+    }
+
+    /// Checks the gains against the condition for the bound L.
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidParameter`] named `"lipschitz_bound"` for L not finite and
+    /// positive; [`ControlError::SuperTwistingGainsTooLow`] when the condition fails, with
+    /// the least admissible k1 for the given k2.
+    pub fn certify(
+        &self,
+        lipschitz_bound: f64,
+        condition: GainCondition,
+    ) -> Result<(), ControlError> {
+        let l = positive("lipschitz_bound", lipschitz_bound)?;
+        if condition.holds(self.k1, self.k2, l) {
+            Ok(())
+        } else {
+            Err(ControlError::SuperTwistingGainsTooLow {
+                condition: condition.name(),
+                k1: self.k1,
+                k2: self.k2,
+                lipschitz_bound: l,
+                required_k1: condition.least_k1(self.k2, l),
+                required_k2_above: l,
+            })
+        }
+    }
+
+    /// k1, the gain of `|S|^{1/2} sgn S`.
+    pub fn k1(&self) -> f64 {
+        self.k1
+    }
+    /// k2, the gain of the integrated `sgn S`.
+    pub fn k2(&self) -> f64 {
+        self.k2
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn designed_gains_meet_their_condition_and_the_recommended_ones_meet_neither() {
+        for l in [1e-3, 0.5, 1.0, 40.0] {
+            for c in [GainCondition::Levant, GainCondition::QuadraticLyapunov] {
+                let g = SuperTwistingGains::from_lipschitz_bound(l, c).unwrap();
+                assert!(g.certify(l, c).is_ok(), "{c:?} at L = {l}");
+            }
+            let r = SuperTwistingGains::recommended(l).unwrap();
+            for c in [GainCondition::Levant, GainCondition::QuadraticLyapunov] {
+                assert!(matches!(
+                    r.certify(l, c),
+                    Err(ControlError::SuperTwistingGainsTooLow { .. })
+                ));
+            }
+        }
+    }
+
+    #[test]
+    fn least_k1_matches_the_closed_forms() {
+        // (ST.3) at k2 = 1.1 L: k1² = 4·2.1/0.1 L = 84 L.
+        let l = 2.0;
+        let levant = GainCondition::Levant.least_k1(1.1 * l, l);
+        assert!((levant - (84.0 * l).sqrt()).abs() < 1e-12);
+        // (ST.4) at k2 = 1.1 L: 4 (1.1 − √0.21) L.
+        let quad = GainCondition::QuadraticLyapunov.least_k1(1.1 * l, l);
+        assert!((quad * quad - 4.0 * (1.1 - 0.21_f64.sqrt()) * l).abs() < 1e-12);
+        assert!(GainCondition::Levant.least_k1(l, l).is_infinite());
+    }
+
+    #[test]
+    fn refusals_carry_what_the_user_needs() {
+        let g = SuperTwistingGains::new(1.0, 0.4).unwrap();
+        match g.certify(0.5, GainCondition::QuadraticLyapunov) {
+            Err(ControlError::SuperTwistingGainsTooLow {
+                condition,
+                required_k1,
+                required_k2_above,
+                ..
+            }) => {
+                assert_eq!(condition, "quadratic Lyapunov");
+                assert!(required_k1.is_infinite());
+                assert_eq!(required_k2_above, 0.5);
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(matches!(
+            SuperTwistingGains::new(0.0, 1.0),
+            Err(ControlError::InvalidParameter { name: "k1", .. })
+        ));
+        assert!(matches!(
+            SuperTwistingGains::new(1.0, f64::NAN),
+            Err(ControlError::InvalidParameter { name: "k2", .. })
+        ));
+        assert!(matches!(
+            g.certify(-1.0, GainCondition::Levant),
+            Err(ControlError::InvalidParameter {
+                name: "lipschitz_bound",
+                ..
+            })
+        ));
+    }
+}

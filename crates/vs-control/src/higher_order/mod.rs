@@ -1,0 +1,38 @@
+//! Higher-order sliding modes and discretisations that do not chatter, built on the parts
+//! of [`crate::sliding_mode`] (surfaces, equivalent control). The derivation, with the
+//! equations numbered as cited in the files, is `docs/derivations/higher-order.md`.
+//!
+//! - [`gains`]: super-twisting gains k1, k2 and the sufficient conditions of Levant (1993,
+//!   1998) and Moreno and Osorio (2012) for a stated Lipschitz bound L of the perturbation's
+//!   derivative; the typed refusal [`crate::ControlError::SuperTwistingGainsTooLow`].
+//! - [`lyapunov`]: the quadratic Lyapunov certificate of Moreno and Osorio and the
+//!   convergence-time bound it gives.
+//! - [`law`]: the [`SlidingLaw`] trait (a sampled law on S alone), [`Discretisation`]
+//!   (explicit or set-valued implicit) and [`Prediction`].
+//! - [`super_twisting`]: the super-twisting law of Levant, explicit and implicit
+//!   (Brogliato, Polyakov and Efimov 2020), component-wise for m ≥ 1.
+//! - [`sign_law`]: the first-order sign law, explicit and implicit (Acary and Brogliato
+//!   2010).
+//! - [`gao`]: Gao's discrete reaching law (Gao, Wang and Homaifa 1995) on the exact
+//!   sampled plant, with its predicted quasi-sliding band.
+//! - [`options`]: [`SuperTwistingOptions`], [`SignLawOptions`].
+//! - [`regulator`]: the state-feedback regulator around any law, implementing
+//!   [`crate::Controller`].
+
+pub mod gains;
+pub mod gao;
+pub mod law;
+pub mod lyapunov;
+pub mod options;
+pub mod regulator;
+pub mod sign_law;
+pub mod super_twisting;
+
+pub use gains::{GainCondition, SuperTwistingGains};
+pub use gao::{GaoReachingLaw, GaoRegulator};
+pub use law::{Discretisation, Prediction, SlidingLaw};
+pub use lyapunov::{QuadraticCertificate, convergence_time_bound};
+pub use options::{LipschitzBound, SignLawOptions, SuperTwistingOptions};
+pub use regulator::{SignLawRegulator, SlidingVariableRegulator, SuperTwistingRegulator};
+pub use sign_law::SignLaw;
+pub use super_twisting::SuperTwisting;
