@@ -8,6 +8,8 @@
 #[path = "../../examples/common/mod.rs"]
 mod common;
 
+use crate::super_twisting;
+
 #[test]
 fn cart_pole_meets_its_design_bounds() {
     let run = common::cart_pole().unwrap();
@@ -37,4 +39,36 @@ fn tracking_meets_its_design_bounds() {
     assert!(run.rms_tracking_error.unwrap() < 1e-2, "{run:?}");
     assert!(run.final_state_norm < 1e-2, "{run:?}");
     assert!(run.json().contains("\"rms_tracking_error\":"));
+}
+
+#[test]
+fn super_twisting_meets_its_design_bounds() {
+    // Both discretisations at two periods: s reaches the O(τ²) band no later than the
+    // quadratic Lyapunov bound (ST.8) from s(0) = 2, w(0) = d(0) = 0.3, and stays in it.
+    use vs_control::higher_order::Discretisation;
+    for period in [0.01, 0.05] {
+        for discretisation in [Discretisation::Explicit, Discretisation::Implicit] {
+            let run = super_twisting::run(period, discretisation).unwrap();
+            assert!(
+                run.reaching_time <= run.convergence_time_bound,
+                "{discretisation:?} {period}: {} > {}",
+                run.reaching_time,
+                run.convergence_time_bound
+            );
+            assert!(run.max_abs_s_after_reaching <= run.band);
+            // At t = 0 (s = 2, v = 0, ẋ = 0) both laws command u = −k1 √2 or, implicitly, the
+            // rate that reaches the predicted y: |u| ≤ k1 √2.
+            let k1 = super_twisting::gains().unwrap().k1();
+            assert!(run.u[0].abs() <= k1 * 2f64.sqrt() + 1e-12);
+            let json = run.json();
+            for key in [
+                "reaching_time",
+                "max_abs_s_after_reaching",
+                "max_abs_sdot_after_reaching",
+                "peak_abs_u",
+            ] {
+                assert!(json.contains(&format!("\"{key}\":")), "{json}");
+            }
+        }
+    }
 }

@@ -9,6 +9,12 @@
 mod allocation;
 mod errors_inventory;
 mod examples;
+mod higher_order;
 mod model_following;
 mod output_zeroing;
 mod sliding_mode;
+
+// The run of the example `super_twisting`, shared by `examples` and `higher_order`.
+#[allow(dead_code)]
+#[path = "../../examples/common/super_twisting.rs"]
+mod super_twisting;

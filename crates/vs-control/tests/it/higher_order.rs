@@ -1,0 +1,374 @@
+//! The higher-order laws against what theory predicts, not against their own output:
+//!
+//! - accuracy orders of real 2-sliding under sampling at τ (Levant 1993): |s| = O(τ²),
+//!   |ṡ| = O(τ), fitted as log-log slopes over τ from 1 ms to 16 ms;
+//! - finite-time convergence no later than the quadratic Lyapunov bound (ST.8);
+//! - no discretisation chattering of the implicit laws at a period where the explicit ones
+//!   chatter, measured against the total variation of the ideal sliding-mode control,
+//!   computed in closed form from d(t);
+//! - Gao's band (G.3) on the exactly sampled plant;
+//! - the refusals of `docs/errors.md`.
+
+use crate::super_twisting;
+
+use nalgebra::{SVector, Vector2};
+use vs_control::ControlError;
+use vs_control::higher_order::{
+    Discretisation, GainCondition, GaoReachingLaw, GaoRegulator, SignLawOptions, SignLawRegulator,
+    SlidingLaw, SuperTwisting, SuperTwistingGains, SuperTwistingOptions, SuperTwistingRegulator,
+    convergence_time_bound,
+};
+use vs_control::sliding_mode::SwitchingMatrix;
+use vs_design::dense::from_rows;
+use vs_sim::closed_loop::{ClosedLoop, RunOptions};
+
+/// The periods of the sweeps: 1 ms to 16 ms, a factor 16 (more than a decade).
+const PERIODS: [f64; 5] = [1e-3, 2e-3, 4e-3, 8e-3, 1.6e-2];
+
+/// The least-squares slope of log y against log x.
+fn log_log_slope(x: &[f64], y: &[f64]) -> f64 {
+    let lx: Vec<f64> = x.iter().map(|v| v.ln()).collect();
+    let ly: Vec<f64> = y.iter().map(|v| v.ln()).collect();
+    let n = lx.len() as f64;
+    let (mx, my) = (lx.iter().sum::<f64>() / n, ly.iter().sum::<f64>() / n);
+    let sxy: f64 = lx.iter().zip(&ly).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = lx.iter().map(|a| (a - mx) * (a - mx)).sum();
+    sxy / sxx
+}
+
+/// Slopes of max |s| and max |ṡ| at the samples over t ∈ [5 s, 20 s]: every run has
+/// reached by then (the bound (ST.8) is below 5 s, checked in
+/// `finite_time_convergence_…`), and 15 s let ḋ = 0.5 cos t sweep its whole range, so each
+/// maximum is taken over the worst perturbation slope |ḋ| = L.
+fn accuracy_slopes(discretisation: Discretisation) -> (f64, f64, Vec<(f64, f64)>) {
+    let maxima: Vec<(f64, f64)> = PERIODS
+        .iter()
+        .map(|&p| {
+            super_twisting::run_for(p, discretisation, 20.0, 10)
+                .unwrap()
+                .max_after(5.0)
+        })
+        .collect();
+    let s: Vec<f64> = maxima.iter().map(|m| m.0).collect();
+    let sdot: Vec<f64> = maxima.iter().map(|m| m.1).collect();
+    (
+        log_log_slope(&PERIODS, &s),
+        log_log_slope(&PERIODS, &sdot),
+        maxima,
+    )
+}
+
+/// Tolerance on a fitted order. The O(τ^p) laws are asymptotic and a maximum over a finite
+/// window of a sampled attractor varies with the phase of the samples by a bounded factor;
+/// a factor of up to 1.3 on single points moves a 5-point fit over ln 16 by at most
+/// ≈ 2 ln 1.3 / ln 16 ≈ 0.19, so 0.25 is allowed.
+const ORDER_TOLERANCE: f64 = 0.25;
+
+#[test]
+fn explicit_super_twisting_keeps_s_of_order_tau_squared_and_sdot_of_order_tau() {
+    let (slope_s, slope_sdot, maxima) = accuracy_slopes(Discretisation::Explicit);
+    eprintln!("explicit: slope |s| {slope_s:.3}, slope |ṡ| {slope_sdot:.3}, {maxima:?}");
+    assert!(
+        (slope_s - 2.0).abs() <= ORDER_TOLERANCE,
+        "{slope_s} {maxima:?}"
+    );
+    assert!(
+        (slope_sdot - 1.0).abs() <= ORDER_TOLERANCE,
+        "{slope_sdot} {maxima:?}"
+    );
+}
+
+#[test]
+fn implicit_super_twisting_keeps_s_of_order_tau_squared_and_sdot_of_order_tau() {
+    let (slope_s, slope_sdot, maxima) = accuracy_slopes(Discretisation::Implicit);
+    eprintln!("implicit: slope |s| {slope_s:.3}, slope |ṡ| {slope_sdot:.3}, {maxima:?}");
+    assert!(
+        (slope_s - 2.0).abs() <= ORDER_TOLERANCE,
+        "{slope_s} {maxima:?}"
+    );
+    assert!(
+        (slope_sdot - 1.0).abs() <= ORDER_TOLERANCE,
+        "{slope_sdot} {maxima:?}"
+    );
+}
+
+/// Threshold below which S counts as converged at τ = 2·10⁻⁴: about 30 times the O(τ²)
+/// band `(k1² + k2 + L) τ²` of the sampled law.
+const CONVERGED: f64 = 1e-5;
+
+/// Runs the law alone on `Ṡ = r + ρ(t)` at τ = 2·10⁻⁴, substeps of τ/5 (ρ exact for a
+/// piecewise-constant ρ̇), with `ρ̇` given as a function of (t, S) bounded by L, until
+/// `horizon`; returns the last time |S| > [`CONVERGED`] and the final S.
+fn convergence_time(
+    law: &mut SuperTwisting<1>,
+    s0: f64,
+    rho0: f64,
+    rho_dot: &dyn Fn(f64, f64) -> f64,
+    horizon: f64,
+) -> (f64, f64) {
+    let tau = law.sample_period();
+    let h = tau / 5.0;
+    let (mut s, mut rho, mut t) = (s0, rho0, 0.0);
+    let mut last_outside = 0.0;
+    while t < horizon {
+        let r = law.rate(&SVector::<f64, 1>::new(s))[0];
+        for _ in 0..5 {
+            let slope = rho_dot(t, s);
+            s += h * (r + rho + 0.5 * h * slope);
+            rho += h * slope;
+            t += h;
+        }
+        if s.abs() > CONVERGED {
+            last_outside = t;
+        }
+    }
+    (last_outside, s)
+}
+
+#[test]
+fn finite_time_convergence_within_the_lyapunov_bound() {
+    // Every run lasts past its bound (ST.8): S must have entered the converged band before
+    // the bound and be inside it at the end.
+    let l = 0.5;
+    for condition in [GainCondition::QuadraticLyapunov, GainCondition::Levant] {
+        let gains = SuperTwistingGains::from_lipschitz_bound(l, condition).unwrap();
+        let options = SuperTwistingOptions::new(2e-4, gains);
+        let perturbations: [&dyn Fn(f64, f64) -> f64; 5] = [
+            &|t, _| 0.5 * t.cos(),
+            &|_, _| l,
+            &|_, _| -l,
+            &|_, s| l * s.signum(),
+            &|_, s| -l * s.signum(),
+        ];
+        for (s0, rho0) in [(2.0, 0.3), (-5.0, 1.0), (0.1, -1.0)] {
+            // Both conditions' designed gains pass (ST.4), so (ST.8) applies to both.
+            let bound = convergence_time_bound(&gains, l, s0, rho0).unwrap();
+            let mut worst = 0.0_f64;
+            for rho_dot in perturbations {
+                let mut law = SuperTwisting::<1>::new(&options).unwrap();
+                let (t, last) = convergence_time(&mut law, s0, rho0, rho_dot, 1.05 * bound + 1.0);
+                assert!(t <= bound, "{condition:?} s0 {s0}: {t} > {bound}");
+                assert!(
+                    last.abs() <= CONVERGED,
+                    "{condition:?} s0 {s0}: S(end) = {last}"
+                );
+                worst = worst.max(t);
+            }
+            eprintln!(
+                "{condition:?} s0 {s0} rho0 {rho0}: slowest convergence {worst:.3} s, bound {bound:.3} s"
+            );
+        }
+    }
+}
+
+/// The high-frequency part of u at the samples after `from`: `max_k |u_{k+1} − 2 u_k + u_{k−1}|`.
+/// A smooth control changes its second difference by `τ² max |ü|`; a zig-zag by O(τ) or more.
+fn second_difference(run: &super_twisting::SuperTwistingRun, from: f64) -> f64 {
+    let samples: Vec<f64> = run
+        .u
+        .iter()
+        .zip(&run.time)
+        .step_by(10)
+        .filter(|(_, t)| **t >= from)
+        .map(|(u, _)| *u)
+        .collect();
+    samples
+        .windows(3)
+        .fold(0.0_f64, |m, w| m.max((w[2] - 2.0 * w[1] + w[0]).abs()))
+}
+
+#[test]
+fn implicit_super_twisting_does_not_chatter_where_the_explicit_one_does() {
+    // On s ≡ 0 the ideal control is u* = −2 ẋ − d(t) = 4 x − d(t) (ẋ = −2 x), so
+    // ü* = 16 x − d̈, of size at most 0.5 + 16 |x| ≤ 0.5 + 0.1 for t ≥ 3 s (|x| < 5·10⁻³
+    // there, from x(0) = 1 and pole −2 after reaching): a control without discretisation
+    // chattering has |Δ²u| ≤ τ² (0.5 + 0.1) at the samples.
+    let period = 0.05;
+    let smooth = period * period * (0.5 + 0.1);
+    let explicit = super_twisting::run(period, Discretisation::Explicit).unwrap();
+    let implicit = super_twisting::run(period, Discretisation::Implicit).unwrap();
+    let hf_explicit = second_difference(&explicit, 3.0);
+    let hf_implicit = second_difference(&implicit, 3.0);
+    assert!(hf_implicit <= smooth, "{hf_implicit} > {smooth}");
+    assert!(
+        hf_explicit >= 10.0 * smooth,
+        "{hf_explicit} < 10 × {smooth}"
+    );
+}
+
+/// The total variation of u per second over t ∈ [from, end].
+fn variation_per_second(time: &[f64], u: &[f64], from: f64) -> f64 {
+    let start = time.iter().position(|&t| t >= from).unwrap();
+    let tv: f64 = u[start..].windows(2).map(|w| (w[1] - w[0]).abs()).sum();
+    tv / (time[time.len() - 1] - time[start])
+}
+
+#[test]
+fn implicit_sign_law_does_not_chatter_on_the_nominal_plant() {
+    // ẍ = u, s = ẋ + 2x, k = 3, τ = 0.05: the explicit sign law switches ±k about u_eq at
+    // every sample after reaching; the implicit one settles on s ≈ 0 with u ≈ u_eq.
+    let sys = super_twisting::double_integrator().unwrap();
+    let surface =
+        SwitchingMatrix::new(&sys, from_rows("C", &[&[2.0, 1.0]]).unwrap().as_ref()).unwrap();
+    let period = 0.05;
+    let mut results = Vec::new();
+    for discretisation in [Discretisation::Explicit, Discretisation::Implicit] {
+        let options = SignLawOptions::new(period, 3.0).with_discretisation(discretisation);
+        let controller = SignLawRegulator::<2, 1>::new(&sys, &surface, &options).unwrap();
+        let mut sim = ClosedLoop::builder_from_state_space(&sys, period / 10.0, controller)
+            .unwrap()
+            .initial_state(Vector2::new(1.0, 0.0))
+            .build()
+            .unwrap();
+        let r = sim.run_result(&RunOptions::new(5.0)).unwrap();
+        let u = r.actuator_outputs.channel(0).unwrap();
+        let s = r.diagnostics.column("S1").unwrap().to_vec();
+        let x = r.plant_states.channel(0).unwrap();
+        let tail = x.len() * 3 / 5;
+        let max_x = x[tail..].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        results.push((variation_per_second(&r.time, &u, 3.0), s, max_x));
+    }
+    let (tv_explicit, _, _) = &results[0];
+    let (tv_implicit, s_implicit, _) = &results[1];
+    // Explicit: |Δu| = 2k = 6 at each of the 20 samples per second (minus u_eq's motion).
+    assert!(*tv_explicit > 100.0, "{tv_explicit}");
+    // Implicit: u ≈ u_eq = 4x, whose variation per second after 3 s is below 8 |x(3)| < 1e-2.
+    assert!(*tv_implicit < 1e-2, "{tv_implicit}");
+    let tail = s_implicit.len() * 3 / 5;
+    // After reaching, S_{k+1} = τ (ρ_k − ρ̂_k): the sampling drift ρ_k ≈ τ ẍ_k of the held
+    // u_eq minus its estimate of the period before, ≈ τ³ |x⃛| = 8 τ³ |x| on the sliding
+    // motion; with a factor 2, |S| ≤ 16 τ³ max |x| over the tail.
+    let worst = s_implicit[tail..]
+        .iter()
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    let bound = 16.0 * period.powi(3) * results[1].2;
+    assert!(worst <= bound, "{worst} > {bound}");
+}
+
+#[test]
+fn gao_law_stays_in_its_predicted_band() {
+    // On the exactly sampled nominal plant (G.1) holds exactly, so after the first sample
+    // inside Δ = ε T/(1 − q T), |S_k| ≤ Δ at every later sample.
+    let sys = super_twisting::double_integrator().unwrap();
+    let surface =
+        SwitchingMatrix::new(&sys, from_rows("C", &[&[2.0, 1.0]]).unwrap().as_ref()).unwrap();
+    let (period, law) = (0.02, GaoReachingLaw::new(1.0, 4.0).unwrap());
+    let controller = GaoRegulator::<2, 1>::new(&sys, &surface, law, period).unwrap();
+    let band = controller.band();
+    let mut sim = ClosedLoop::builder_from_state_space(&sys, period, controller)
+        .unwrap()
+        .initial_state(Vector2::new(1.0, 0.0))
+        .build()
+        .unwrap();
+    let r = sim.run_result(&RunOptions::new(3.0)).unwrap();
+    let s = r.diagnostics.column("S1").unwrap();
+    let first = s.iter().position(|v| v.abs() <= band).unwrap();
+    assert!(first > 0);
+    assert!(s[..first].windows(2).all(|w| w[1].abs() < w[0].abs()));
+    assert!(
+        s[first..].iter().all(|v| v.abs() <= band * (1.0 + 1e-9)),
+        "{band}"
+    );
+}
+
+#[test]
+fn refusals_are_typed() {
+    let sys = super_twisting::double_integrator().unwrap();
+    let surface =
+        SwitchingMatrix::new(&sys, from_rows("C", &[&[2.0, 1.0]]).unwrap().as_ref()).unwrap();
+    let recommended = SuperTwistingGains::recommended(0.5).unwrap();
+    let options = SuperTwistingOptions::new(0.01, recommended)
+        .certified_for(0.5, GainCondition::QuadraticLyapunov);
+    let err = SuperTwistingRegulator::<2, 1>::new(&sys, &surface, &options).unwrap_err();
+    match err {
+        ControlError::SuperTwistingGainsTooLow {
+            condition,
+            required_k1,
+            ..
+        } => {
+            assert_eq!(condition, "quadratic Lyapunov");
+            // (ST.4) at k2 = 1.1 L = 0.55: k1 > 2 √(0.55 − √(0.55² − 0.25)).
+            let expected = 2.0 * (0.55 - (0.55_f64 * 0.55 - 0.25).sqrt()).sqrt();
+            assert!((required_k1 - expected).abs() < 1e-12);
+        }
+        other => panic!("{other:?}"),
+    }
+    let options = SuperTwistingOptions::new(0.0, recommended);
+    assert!(matches!(
+        SuperTwistingRegulator::<2, 1>::new(&sys, &surface, &options),
+        Err(ControlError::InvalidParameter {
+            name: "sample_period",
+            ..
+        })
+    ));
+    assert!(matches!(
+        SignLawRegulator::<2, 1>::new(&sys, &surface, &SignLawOptions::new(0.01, -1.0)),
+        Err(ControlError::InvalidParameter { name: "gain", .. })
+    ));
+    assert!(matches!(
+        SuperTwistingRegulator::<3, 1>::new(
+            &sys,
+            &surface,
+            &SuperTwistingOptions::new(0.01, recommended)
+        ),
+        Err(ControlError::Design(_))
+    ));
+    let law = GaoReachingLaw::new(1.0, 4.0).unwrap();
+    assert!(matches!(
+        GaoRegulator::<2, 1>::new(&sys, &surface, law, 0.25),
+        Err(ControlError::InvalidParameter {
+            name: "gao decay × sample_period",
+            ..
+        })
+    ));
+    assert!(matches!(
+        SuperTwistingGains::from_lipschitz_bound(f64::NAN, GainCondition::Levant),
+        Err(ControlError::InvalidParameter {
+            name: "lipschitz_bound",
+            ..
+        })
+    ));
+}
+
+#[test]
+fn diagnostics_are_named_per_channel() {
+    // A two-input plant (two double integrators), S = [ẋ1 + 2x1, ẋ2 + 3x2].
+    let sys = vs_design::StateSpace::from_pair(
+        from_rows(
+            "A",
+            &[
+                &[0.0, 1.0, 0.0, 0.0],
+                &[0.0; 4],
+                &[0.0, 0.0, 0.0, 1.0],
+                &[0.0; 4],
+            ],
+        )
+        .unwrap(),
+        from_rows("B", &[&[0.0, 0.0], &[1.0, 0.0], &[0.0, 0.0], &[0.0, 1.0]]).unwrap(),
+    )
+    .unwrap();
+    let surface = SwitchingMatrix::new(
+        &sys,
+        from_rows("C", &[&[2.0, 1.0, 0.0, 0.0], &[0.0, 0.0, 3.0, 1.0]])
+            .unwrap()
+            .as_ref(),
+    )
+    .unwrap();
+    let gains = SuperTwistingGains::from_lipschitz_bound(1.0, GainCondition::Levant).unwrap();
+    let options = SuperTwistingOptions::new(0.01, gains).certified_for(1.0, GainCondition::Levant);
+    let mut c = SuperTwistingRegulator::<4, 2>::new(&sys, &surface, &options).unwrap();
+    use vs_control::Controller;
+    assert_eq!(
+        c.diagnostic_names(),
+        ["S1", "S2", "r1", "r2", "v1", "v2", "rho_hat1", "rho_hat2"]
+    );
+    let x = SVector::<f64, 4>::new(1.0, 0.0, -1.0, 0.0);
+    let u = c.control(&x);
+    // S = (2, −3); u = u_eq + r, u_eq = (0, 0) at ẋ = 0, r_i = −k1 √|S_i| sgn S_i.
+    assert!((u[0] + gains.k1() * 2f64.sqrt()).abs() < 1e-12);
+    assert!((u[1] - gains.k1() * 3f64.sqrt()).abs() < 1e-12);
+    let mut out = [0.0; 8];
+    c.diagnostics(&mut out);
+    assert_eq!(&out[..2], &[2.0, -3.0]);
+    assert!((out[4] + 0.01 * gains.k2()).abs() < 1e-15);
+}
