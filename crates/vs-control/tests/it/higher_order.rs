@@ -82,6 +82,12 @@ fn explicit_super_twisting_keeps_s_of_order_tau_squared_and_sdot_of_order_tau() 
 fn implicit_super_twisting_keeps_s_of_order_tau_squared_and_sdot_of_order_tau() {
     let (slope_s, slope_sdot, maxima) = accuracy_slopes(Discretisation::Implicit);
     eprintln!("implicit: slope |s| {slope_s:.3}, slope |ṡ| {slope_sdot:.3}, {maxima:?}");
+    // (D.4): on the branch y = 0, S_{k+1} = τ (ρ̄_k − ρ̄_{k−1}) and |ρ̄_k − ρ̄_{k−1}| ≤ L τ, so
+    // |S| ≤ L τ² at the samples, up to the O(τ³) change of the held u_eq's drift (1 %).
+    for (&tau, &(s, _)) in PERIODS.iter().zip(&maxima) {
+        let bound = super_twisting::LIPSCHITZ_BOUND * tau * tau;
+        assert!(s <= 1.01 * bound, "τ = {tau}: {s} > {bound}");
+    }
     assert!(
         (slope_s - 2.0).abs() <= ORDER_TOLERANCE,
         "{slope_s} {maxima:?}"
@@ -313,7 +319,35 @@ fn refusals_are_typed() {
         ),
         Err(ControlError::Design(_))
     ));
+    assert!(matches!(
+        SignLawOptions::new(f64::NAN, 1.0).validate(),
+        Err(ControlError::InvalidParameter {
+            name: "sample_period",
+            ..
+        })
+    ));
+    // A surface checked against this plant, reused with another whose C B = 2 − 2 = 0.
+    let other = vs_design::StateSpace::from_pair(
+        from_rows("A", &[&[0.0, 1.0], &[0.0, 0.0]]).unwrap(),
+        from_rows("B", &[&[1.0], &[-2.0]]).unwrap(),
+    )
+    .unwrap();
+    assert!(matches!(
+        SuperTwistingRegulator::<2, 1>::new(
+            &other,
+            &surface,
+            &SuperTwistingOptions::new(0.01, recommended)
+        ),
+        Err(ControlError::SingularSurfaceInput { what: "C B", .. })
+    ));
     let law = GaoReachingLaw::new(1.0, 4.0).unwrap();
+    assert!(matches!(
+        law.check_period(0.0),
+        Err(ControlError::InvalidParameter {
+            name: "sample_period",
+            ..
+        })
+    ));
     assert!(matches!(
         GaoRegulator::<2, 1>::new(&sys, &surface, law, 0.25),
         Err(ControlError::InvalidParameter {
