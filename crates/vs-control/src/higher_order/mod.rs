@@ -15,10 +15,13 @@
 //!   2010).
 //! - [`gao`]: Gao's discrete reaching law (Gao, Wang and Homaifa 1995) on the exact
 //!   sampled plant, with its predicted quasi-sliding band.
+//! - [`differentiator`]: Levant's arbitrary-order robust exact differentiator, continuous
+//!   and discrete (with the Taylor terms of Livne and Levant 2014).
 //! - [`options`]: [`SuperTwistingOptions`], [`SignLawOptions`].
 //! - [`regulator`]: the state-feedback regulator around any law, implementing
 //!   [`crate::Controller`].
 
+pub mod differentiator;
 pub mod gains;
 pub mod gao;
 pub mod law;
@@ -28,6 +31,7 @@ pub mod regulator;
 pub mod sign_law;
 pub mod super_twisting;
 
+pub use differentiator::{RobustExactDifferentiator, standard_coefficients};
 pub use gains::{GainCondition, SuperTwistingGains};
 pub use gao::{GaoReachingLaw, GaoRegulator};
 pub use law::{Discretisation, Prediction, SlidingLaw};

@@ -14,9 +14,9 @@ use crate::super_twisting;
 use nalgebra::{SVector, Vector2};
 use vs_control::ControlError;
 use vs_control::higher_order::{
-    Discretisation, GainCondition, GaoReachingLaw, GaoRegulator, SignLawOptions, SignLawRegulator,
-    SlidingLaw, SuperTwisting, SuperTwistingGains, SuperTwistingOptions, SuperTwistingRegulator,
-    convergence_time_bound,
+    Discretisation, GainCondition, GaoReachingLaw, GaoRegulator, RobustExactDifferentiator,
+    SignLawOptions, SignLawRegulator, SlidingLaw, SuperTwisting, SuperTwistingGains,
+    SuperTwistingOptions, SuperTwistingRegulator, convergence_time_bound,
 };
 use vs_control::sliding_mode::SwitchingMatrix;
 use vs_design::dense::from_rows;
@@ -356,6 +356,36 @@ fn refusals_are_typed() {
         })
     ));
     assert!(matches!(
+        RobustExactDifferentiator::<7>::new(1.0, 0.01, [0.0; 7]),
+        Err(ControlError::InvalidParameter {
+            name: "differentiator order",
+            ..
+        })
+    ));
+    for (result, expected) in [
+        (
+            RobustExactDifferentiator::<2>::new(0.0, 0.01, [0.0; 2]),
+            "lipschitz_bound",
+        ),
+        (
+            RobustExactDifferentiator::<2>::new(1.0, f64::INFINITY, [0.0; 2]),
+            "sample_period",
+        ),
+        (
+            RobustExactDifferentiator::<2>::new(1.0, 0.01, [f64::NAN, 0.0]),
+            "initial state",
+        ),
+        (
+            RobustExactDifferentiator::<2>::with_coefficients([1.0, -1.0], 1.0, 0.01, [0.0; 2]),
+            "differentiator coefficient",
+        ),
+    ] {
+        assert!(
+            matches!(result, Err(ControlError::InvalidParameter { name, .. }) if name == expected),
+            "{expected}"
+        );
+    }
+    assert!(matches!(
         SuperTwistingGains::from_lipschitz_bound(f64::NAN, GainCondition::Levant),
         Err(ControlError::InvalidParameter {
             name: "lipschitz_bound",
@@ -405,4 +435,60 @@ fn diagnostics_are_named_per_channel() {
     c.diagnostics(&mut out);
     assert_eq!(&out[..2], &[2.0, -3.0]);
     assert!((out[4] + 0.01 * gains.k2()).abs() < 1e-15);
+}
+
+/// Max |z_j − f^{(j)}| over t ∈ [10 s, 30 s] for f = sin t (|f^{(n+1)}| ≤ L = 1), the
+/// differentiator started at z = 0.
+fn differentiator_errors<const D: usize>(tau: f64) -> [f64; D] {
+    let mut d = RobustExactDifferentiator::<D>::new(1.0, tau, [0.0; D]).unwrap();
+    let mut worst = [0.0_f64; D];
+    let steps = (30.0 / tau).round() as usize;
+    for k in 0..steps {
+        let t = k as f64 * tau;
+        let z = d.update(t.sin());
+        let next = t + tau;
+        if next >= 10.0 {
+            for (j, (w, zj)) in worst.iter_mut().zip(z).enumerate() {
+                // f^{(j)} of sin is sin(t + j π/2).
+                let exact = (next + j as f64 * std::f64::consts::FRAC_PI_2).sin();
+                *w = w.max((zj - exact).abs());
+            }
+        }
+    }
+    worst
+}
+
+/// The fitted orders of the differentiator's errors over τ from 2 ms to 32 ms.
+fn differentiator_orders<const D: usize>() -> [f64; D] {
+    let periods = [2e-3, 4e-3, 8e-3, 1.6e-2, 3.2e-2];
+    let errors: Vec<[f64; D]> = periods
+        .iter()
+        .map(|&p| differentiator_errors::<D>(p))
+        .collect();
+    std::array::from_fn(|j| {
+        let e: Vec<f64> = errors.iter().map(|e| e[j]).collect();
+        log_log_slope(&periods, &e)
+    })
+}
+
+#[test]
+fn differentiator_errors_scale_as_tau_to_the_n_minus_i_plus_one() {
+    // (RED.4): without noise, |z_j − f^{(j)}| = O(τ^{n−j+1}); same tolerance as above.
+    fn check<const D: usize>() {
+        let orders = differentiator_orders::<D>();
+        eprintln!("order {}: fitted {orders:?}", D - 1);
+        for (j, slope) in orders.iter().enumerate() {
+            let expected = (D - j) as f64;
+            assert!(
+                (slope - expected).abs() <= ORDER_TOLERANCE,
+                "n = {}, j = {j}: {slope}",
+                D - 1
+            );
+        }
+    }
+    check::<2>();
+    check::<3>();
+    check::<4>();
+    check::<5>();
+    check::<6>();
 }
