@@ -17,6 +17,8 @@
 //!   sampled plant, with its predicted quasi-sliding band.
 //! - [`differentiator`]: Levant's arbitrary-order robust exact differentiator, continuous
 //!   and discrete (with the Taylor terms of Livne and Levant 2014).
+//! - [`quasi_continuous`]: Levant's quasi-continuous r-sliding controllers (r ≤ 4 with the
+//!   published parameters, any r with user parameters).
 //! - [`options`]: [`SuperTwistingOptions`], [`SignLawOptions`].
 //! - [`regulator`]: the state-feedback regulator around any law, implementing
 //!   [`crate::Controller`].
@@ -27,6 +29,7 @@ pub mod gao;
 pub mod law;
 pub mod lyapunov;
 pub mod options;
+pub mod quasi_continuous;
 pub mod regulator;
 pub mod sign_law;
 pub mod super_twisting;
@@ -37,6 +40,7 @@ pub use gao::{GaoReachingLaw, GaoRegulator};
 pub use law::{Discretisation, Prediction, SlidingLaw};
 pub use lyapunov::{QuadraticCertificate, convergence_time_bound};
 pub use options::{LipschitzBound, SignLawOptions, SuperTwistingOptions};
+pub use quasi_continuous::QuasiContinuous;
 pub use regulator::{SignLawRegulator, SlidingVariableRegulator, SuperTwistingRegulator};
 pub use sign_law::SignLaw;
 pub use super_twisting::SuperTwisting;

@@ -14,9 +14,9 @@ use crate::super_twisting;
 use nalgebra::{SVector, Vector2};
 use vs_control::ControlError;
 use vs_control::higher_order::{
-    Discretisation, GainCondition, GaoReachingLaw, GaoRegulator, RobustExactDifferentiator,
-    SignLawOptions, SignLawRegulator, SlidingLaw, SuperTwisting, SuperTwistingGains,
-    SuperTwistingOptions, SuperTwistingRegulator, convergence_time_bound,
+    Discretisation, GainCondition, GaoReachingLaw, GaoRegulator, QuasiContinuous,
+    RobustExactDifferentiator, SignLawOptions, SignLawRegulator, SlidingLaw, SuperTwisting,
+    SuperTwistingGains, SuperTwistingOptions, SuperTwistingRegulator, convergence_time_bound,
 };
 use vs_control::sliding_mode::SwitchingMatrix;
 use vs_design::dense::from_rows;
@@ -355,6 +355,22 @@ fn refusals_are_typed() {
             ..
         })
     ));
+    for (result, expected) in [
+        (QuasiContinuous::<2>::new(0.0, 0.01), "alpha"),
+        (QuasiContinuous::<2>::new(1.0, -0.01), "sample_period"),
+    ] {
+        assert!(
+            matches!(result, Err(ControlError::InvalidParameter { name, .. }) if name == expected),
+            "{expected}"
+        );
+    }
+    assert!(matches!(
+        QuasiContinuous::<0>::with_parameters(1.0, [], 0.01),
+        Err(ControlError::InvalidParameter {
+            name: "quasi-continuous order",
+            ..
+        })
+    ));
     assert!(matches!(
         RobustExactDifferentiator::<7>::new(1.0, 0.01, [0.0; 7]),
         Err(ControlError::InvalidParameter {
@@ -491,4 +507,65 @@ fn differentiator_errors_scale_as_tau_to_the_n_minus_i_plus_one() {
     check::<4>();
     check::<5>();
     check::<6>();
+}
+
+/// Max |σ| over t ∈ [20 s, 30 s] for the chain `σ^{(R)} = u + 0.1 sin t` from σ(0) = 1 under
+/// the sampled quasi-continuous controller, stepped exactly (ZOH) in 5 substeps per period.
+fn quasi_continuous_accuracy<const R: usize>(alpha: f64, tau: f64) -> f64 {
+    let law = QuasiContinuous::<R>::new(alpha, tau).unwrap();
+    let mut x = [0.0_f64; R];
+    x[0] = 1.0;
+    let h = tau / 5.0;
+    let steps = (30.0 / tau).round() as usize;
+    let mut worst = 0.0_f64;
+    for k in 0..steps {
+        let u = law.control(&x);
+        for m in 0..5 {
+            let t = k as f64 * tau + m as f64 * h;
+            let input = u + 0.1 * (t + 0.5 * h).sin();
+            // Exact step of the chain with a constant input: x_i += Σ_{j>i} x_j h^{j−i}/(j−i)!
+            // + input h^{R−i}/(R−i)!.
+            let old = x;
+            for (i, xi) in x.iter_mut().enumerate() {
+                let mut factor = 1.0;
+                let mut value = 0.0;
+                for (j, xj) in old.iter().enumerate().skip(i) {
+                    if j > i {
+                        factor *= h / (j - i) as f64;
+                    }
+                    value += xj * factor;
+                }
+                value += input * factor * h / (R - i) as f64;
+                *xi = value;
+            }
+        }
+        if (k + 1) as f64 * tau >= 20.0 {
+            worst = worst.max(x[0].abs());
+        }
+    }
+    worst
+}
+
+#[test]
+fn quasi_continuous_controllers_keep_sigma_of_order_tau_to_the_r() {
+    // |σ| = O(τ^r) under sampling (Levant 2005); fitted over τ from 1 ms to 16 ms.
+    fn check<const R: usize>(alpha: f64) {
+        let errors: Vec<f64> = PERIODS
+            .iter()
+            .map(|&p| quasi_continuous_accuracy::<R>(alpha, p))
+            .collect();
+        let slope = log_log_slope(&PERIODS, &errors);
+        eprintln!("r = {R}, α = {alpha}: fitted {slope:.3}, {errors:?}");
+        assert!(
+            (slope - R as f64).abs() <= ORDER_TOLERANCE,
+            "r = {R}: {slope} {errors:?}"
+        );
+    }
+    // α is the designer's choice (the source gives no formula): these values let each chain
+    // converge from σ(0) = 1 before 20 s (α = 4 does not for r = 3: |σ| stays near 0.35, and
+    // α ≤ 2 diverges for r = 3, 4, found by trying).
+    check::<1>(1.0);
+    check::<2>(2.0);
+    check::<3>(10.0);
+    check::<4>(10.0);
 }
