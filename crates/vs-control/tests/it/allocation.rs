@@ -114,3 +114,53 @@ fn regulator_and_tracker_updates_do_not_allocate() {
     assert_eq!(names.0, ["S1", "S2", "ueq1", "ueq2", "k"]);
     assert_eq!(names.1, ["S1", "u01", "k"]);
 }
+
+#[test]
+fn higher_order_updates_do_not_allocate() {
+    use vs_control::higher_order::{
+        Discretisation, GainCondition, GaoReachingLaw, GaoRegulator, QuasiContinuous,
+        RobustExactDifferentiator, SignLawOptions, SignLawRegulator, SuperTwistingGains,
+        SuperTwistingOptions, SuperTwistingRegulator,
+    };
+    let sys = four_state_two_input();
+    let c = SwitchingMatrix::from_real_poles(&sys, &[-1.0, -2.0]).unwrap();
+    let gains = SuperTwistingGains::from_lipschitz_bound(1.0, GainCondition::Levant).unwrap();
+    let explicit = SuperTwistingOptions::new(1e-3, gains);
+    let mut st_explicit = SuperTwistingRegulator::<4, 2>::new(&sys, &c, &explicit).unwrap();
+    let implicit = explicit.with_discretisation(Discretisation::Implicit);
+    let mut st_implicit = SuperTwistingRegulator::<4, 2>::new(&sys, &c, &implicit).unwrap();
+    let mut sign =
+        SignLawRegulator::<4, 2>::new(&sys, &c, &SignLawOptions::new(1e-3, 1.0)).unwrap();
+    let gao_law = GaoReachingLaw::new(1.0, 2.0).unwrap();
+    let mut gao = GaoRegulator::<4, 2>::new(&sys, &c, gao_law, 1e-3).unwrap();
+    let mut qc = QuasiContinuous::<4>::new(10.0, 1e-3).unwrap();
+    let mut red = RobustExactDifferentiator::<6>::new(1.0, 1e-3, [0.0; 6]).unwrap();
+    let names = [
+        st_explicit.diagnostic_names(),
+        st_implicit.diagnostic_names(),
+        sign.diagnostic_names(),
+        gao.diagnostic_names(),
+    ];
+    let mut outs: Vec<Vec<f64>> = names.iter().map(|n| vec![0.0; n.len()]).collect();
+    let mut m = LoopMeasurement {
+        time: 0.0,
+        reference: SVector::<f64, 0>::zeros(),
+        model_state: SVector::<f64, 0>::zeros(),
+        measured_output: Vector4::new(0.1, 0.0, -0.2, 0.0),
+    };
+    let before = ALLOCATIONS.with(Cell::get);
+    let mut acc = 0.0_f64;
+    for k in 0..10_000 {
+        m.measured_output[0] = 0.1 * (k as f64 * 1e-3).cos();
+        acc += st_explicit.update(&m)[0] + st_implicit.update(&m)[1];
+        acc += sign.update(&m)[0] + gao.update(&m)[1] + qc.update(&m)[0];
+        acc += red.update(m.measured_output[0])[5];
+        st_explicit.diagnostics(&mut outs[0]);
+        st_implicit.diagnostics(&mut outs[1]);
+        sign.diagnostics(&mut outs[2]);
+        gao.diagnostics(&mut outs[3]);
+    }
+    let after = ALLOCATIONS.with(Cell::get);
+    assert!(acc.is_finite());
+    assert_eq!(after - before, 0, "allocations in 10,000 updates");
+}
