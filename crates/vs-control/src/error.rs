@@ -179,6 +179,23 @@ pub enum ControlError {
         /// k2 must exceed this (L for both conditions).
         required_k2_above: f64,
     },
+    /// Twisting gains that Levant's sufficient conditions (TW.2) cannot certify for the
+    /// stated bounds `|h| ≤ C`, `K_m ≤ g ≤ K_M` of `σ̈ = h + g u`.
+    #[error(
+        "twisting gains r1 = {r1}, r2 = {r2} do not meet (r1 − r2) K_m > C and (r1 + r2) K_m − C > (r1 − r2) K_M + C for C = {perturbation_bound}, K_m = {gain_min}, K_M = {gain_max}"
+    )]
+    TwistingGainsTooLow {
+        /// The given r1 (gain of sgn σ).
+        r1: f64,
+        /// The given r2 (gain of sgn σ̇).
+        r2: f64,
+        /// C.
+        perturbation_bound: f64,
+        /// K_m.
+        gain_min: f64,
+        /// K_M.
+        gain_max: f64,
+    },
     /// A part designed for one plant was given with another (different A or B).
     #[error("the {what} was designed for a different plant (A, B)")]
     PlantMismatch {

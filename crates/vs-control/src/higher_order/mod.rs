@@ -11,6 +11,7 @@
 //!   (explicit or set-valued implicit) and [`Prediction`].
 //! - [`super_twisting`]: the super-twisting law of Levant, explicit and implicit
 //!   (Brogliato, Polyakov and Efimov 2020), component-wise for m ≥ 1.
+//! - [`twisting`]: the twisting controller of Levant (1993) with its gain conditions.
 //! - [`sign_law`]: the first-order sign law, explicit and implicit (Acary and Brogliato
 //!   2010).
 //! - [`gao`]: Gao's discrete reaching law (Gao, Wang and Homaifa 1995) on the exact
@@ -33,6 +34,7 @@ pub mod quasi_continuous;
 pub mod regulator;
 pub mod sign_law;
 pub mod super_twisting;
+pub mod twisting;
 
 pub use differentiator::{RobustExactDifferentiator, standard_coefficients};
 pub use gains::{GainCondition, SuperTwistingGains};
@@ -44,3 +46,4 @@ pub use quasi_continuous::QuasiContinuous;
 pub use regulator::{SignLawRegulator, SlidingVariableRegulator, SuperTwistingRegulator};
 pub use sign_law::SignLaw;
 pub use super_twisting::SuperTwisting;
+pub use twisting::{Twisting, TwistingBounds};

@@ -16,7 +16,8 @@ use vs_control::ControlError;
 use vs_control::higher_order::{
     Discretisation, GainCondition, GaoReachingLaw, GaoRegulator, QuasiContinuous,
     RobustExactDifferentiator, SignLawOptions, SignLawRegulator, SlidingLaw, SuperTwisting,
-    SuperTwistingGains, SuperTwistingOptions, SuperTwistingRegulator, convergence_time_bound,
+    SuperTwistingGains, SuperTwistingOptions, SuperTwistingRegulator, Twisting, TwistingBounds,
+    convergence_time_bound,
 };
 use vs_control::sliding_mode::SwitchingMatrix;
 use vs_design::dense::from_rows;
@@ -568,4 +569,46 @@ fn quasi_continuous_controllers_keep_sigma_of_order_tau_to_the_r() {
     check::<2>(2.0);
     check::<3>(10.0);
     check::<4>(10.0);
+}
+
+/// Max |σ| and |σ̇| at the samples over t ∈ [5 s, 20 s] for `σ̈ = u + d(t)` (the example's
+/// d, |h| ≤ C = 0.8) under sampled twisting from σ = 1, stepped exactly in 10 substeps.
+fn twisting_accuracy(tau: f64) -> (f64, f64) {
+    let bounds = TwistingBounds::new(0.8, 1.0, 1.0).unwrap();
+    let law = Twisting::from_bounds(&bounds, tau).unwrap();
+    let (mut x, mut v) = (1.0_f64, 0.0_f64);
+    let h = tau / 10.0;
+    let steps = (20.0 / tau).round() as usize;
+    let (mut ws, mut wd) = (0.0_f64, 0.0_f64);
+    for k in 0..steps {
+        let u = law.control(x, v);
+        for m in 0..10 {
+            let t = k as f64 * tau + m as f64 * h;
+            let a = u + super_twisting::disturbance(t + 0.5 * h);
+            x += h * v + 0.5 * h * h * a;
+            v += h * a;
+        }
+        if (k + 1) as f64 * tau >= 5.0 {
+            ws = ws.max(x.abs());
+            wd = wd.max(v.abs());
+        }
+    }
+    (ws, wd)
+}
+
+#[test]
+fn twisting_keeps_sigma_of_order_tau_squared_and_its_rate_of_order_tau() {
+    let maxima: Vec<(f64, f64)> = PERIODS.iter().map(|&p| twisting_accuracy(p)).collect();
+    let s: Vec<f64> = maxima.iter().map(|m| m.0).collect();
+    let d: Vec<f64> = maxima.iter().map(|m| m.1).collect();
+    let (slope_s, slope_d) = (log_log_slope(&PERIODS, &s), log_log_slope(&PERIODS, &d));
+    eprintln!("twisting: slope |σ| {slope_s:.3}, slope |σ̇| {slope_d:.3}, {maxima:?}");
+    assert!(
+        (slope_s - 2.0).abs() <= ORDER_TOLERANCE,
+        "{slope_s} {maxima:?}"
+    );
+    assert!(
+        (slope_d - 1.0).abs() <= ORDER_TOLERANCE,
+        "{slope_d} {maxima:?}"
+    );
 }
