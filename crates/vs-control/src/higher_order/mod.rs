@@ -12,6 +12,8 @@
 //! - [`super_twisting`]: the super-twisting law of Levant, explicit and implicit
 //!   (Brogliato, Polyakov and Efimov 2020), component-wise for m ≥ 1.
 //! - [`twisting`]: the twisting controller of Levant (1993) with its gain conditions.
+//! - [`adaptive`]: adaptive-gain super-twisting (Shtessel, Taleb and Plestan 2012), for a
+//!   perturbation whose bound is not known.
 //! - [`sign_law`]: the first-order sign law, explicit and implicit (Acary and Brogliato
 //!   2010).
 //! - [`gao`]: Gao's discrete reaching law (Gao, Wang and Homaifa 1995) on the exact
@@ -24,6 +26,7 @@
 //! - [`regulator`]: the state-feedback regulator around any law, implementing
 //!   [`crate::Controller`].
 
+pub mod adaptive;
 pub mod differentiator;
 pub mod gains;
 pub mod gao;
@@ -36,6 +39,7 @@ pub mod sign_law;
 pub mod super_twisting;
 pub mod twisting;
 
+pub use adaptive::{AdaptiveSuperTwisting, AdaptiveSuperTwistingOptions};
 pub use differentiator::{RobustExactDifferentiator, standard_coefficients};
 pub use gains::{GainCondition, SuperTwistingGains};
 pub use gao::{GaoReachingLaw, GaoRegulator};

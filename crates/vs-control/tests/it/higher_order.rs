@@ -612,3 +612,56 @@ fn twisting_keeps_sigma_of_order_tau_squared_and_its_rate_of_order_tau() {
         "{slope_d} {maxima:?}"
     );
 }
+
+#[test]
+fn adaptive_super_twisting_finds_a_sufficient_gain_without_knowing_the_bound() {
+    // The example's plant and surface, the law started at α = 0.01 (far below what d needs)
+    // with ω = 2, μ = 0.01, τ = 1 ms. (AST.1): α grows while |s| > μ, so s must reach the
+    // band; after that, α must stay bounded (no drift) and s near the band. Checked: s
+    // enters |s| ≤ μ, α stays below 10 √L, and over the last 5 s |s| ≤ 10 μ (the source
+    // bounds the neighbourhood of the band but gives no closed form: 10 μ is our margin).
+    use vs_control::higher_order::{
+        AdaptiveSuperTwisting, AdaptiveSuperTwistingOptions, SlidingVariableRegulator,
+    };
+    use vs_sim::signals::{LoadDisturbance, Signal};
+    let sys = super_twisting::double_integrator().unwrap();
+    let surface =
+        SwitchingMatrix::new(&sys, from_rows("C", &[&[2.0, 1.0]]).unwrap().as_ref()).unwrap();
+    let options = AdaptiveSuperTwistingOptions::new(1e-3, 2.0, 0.01);
+    let law = AdaptiveSuperTwisting::<1>::new(&options).unwrap();
+    let controller = SlidingVariableRegulator::<2, 1, _>::with_law(&sys, &surface, law).unwrap();
+    let mut sim = ClosedLoop::builder_from_state_space(&sys, 1e-4, controller)
+        .unwrap()
+        .initial_state(Vector2::new(1.0, 0.0))
+        .disturbance(
+            LoadDisturbance::new(
+                SVector::<f64, 2>::new(0.0, 1.0),
+                Signal::from_fn(super_twisting::disturbance),
+            )
+            .unwrap(),
+        )
+        .build()
+        .unwrap();
+    let r = sim
+        .run_result(&RunOptions::new(20.0).with_decimation(10))
+        .unwrap();
+    let s = r.diagnostics.column("S1").unwrap();
+    let alpha = r.diagnostics.column("alpha1").unwrap();
+    assert!(s.iter().any(|v| v.abs() <= 0.01));
+    // α follows the perturbation's current need (ḋ = 0.5 cos t varies), so it is bounded
+    // above by what the worst slope needs, not driven up by chattering: below the 10 √L
+    // that dwarfs any certified design for L = 0.5.
+    let peak = alpha.iter().fold(0.0_f64, |m, v| m.max(*v));
+    assert!(peak <= 10.0 * 0.5_f64.sqrt(), "max α = {peak}");
+    let tail = s.len() * 3 / 4;
+    let worst = s[tail..].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    eprintln!(
+        "adaptive: max α = {peak:.3}, α(end) = {:.3}, max |s| over the last 5 s = {worst:.3e}",
+        alpha.last().unwrap()
+    );
+    assert!(worst <= 0.1, "{worst}");
+    assert!(matches!(
+        AdaptiveSuperTwisting::<1>::new(&AdaptiveSuperTwistingOptions::new(1e-3, 2.0, 0.0)),
+        Err(ControlError::InvalidParameter { name: "band", .. })
+    ));
+}
