@@ -153,3 +153,42 @@ impl<const M: usize> SlidingLaw<M> for AdaptiveSuperTwisting<M> {
         source.get(channel).copied().unwrap_or(0.0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_option_is_validated_by_name() {
+        let ok = AdaptiveSuperTwistingOptions::new(1e-3, 2.0, 0.01);
+        assert!(ok.validate().is_ok());
+        type Spoil = fn(&mut AdaptiveSuperTwistingOptions);
+        let cases: [(&str, Spoil); 7] = [
+            ("sample_period", |o| o.sample_period = 0.0),
+            ("adaptation_rate", |o| o.adaptation_rate = f64::NAN),
+            ("band", |o| o.band = -1.0),
+            ("epsilon", |o| o.epsilon = 0.0),
+            ("minimum_gain", |o| o.minimum_gain = f64::INFINITY),
+            ("recovery_rate", |o| o.recovery_rate = 0.0),
+            ("initial_gain", |o| o.initial_gain = -0.1),
+        ];
+        for (name, spoil) in cases {
+            let mut o = ok;
+            spoil(&mut o);
+            assert!(
+                matches!(AdaptiveSuperTwisting::<2>::new(&o), Err(ControlError::InvalidParameter { name: n, .. }) if n == name),
+                "{name}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_gain_rises_outside_the_band_and_falls_inside() {
+        let o = AdaptiveSuperTwistingOptions::new(0.1, 1.0, 0.5).with_initial_gain(1.0);
+        let mut law = AdaptiveSuperTwisting::<2>::new(&o).unwrap();
+        law.rate(&SVector::<f64, 2>::new(2.0, 0.1));
+        let a = law.gains();
+        assert!((a[0] - 1.1).abs() < 1e-15 && (a[1] - 0.9).abs() < 1e-15);
+        assert_eq!(law.signal(1, 0), a[0]);
+    }
+}
