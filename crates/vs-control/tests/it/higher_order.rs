@@ -496,8 +496,10 @@ fn differentiator_errors_scale_as_tau_to_the_n_minus_i_plus_one() {
         eprintln!("order {}: fitted {orders:?}", D - 1);
         for (j, slope) in orders.iter().enumerate() {
             let expected = (D - j) as f64;
+            // The orders are as small as 1/4, so the tolerance is relative: 0.1 + 15 % of
+            // the expected order (a flat error, slope 0, fails for every j).
             assert!(
-                (slope - expected).abs() <= ORDER_TOLERANCE,
+                (slope - expected).abs() <= 0.1 + 0.15 * expected,
                 "n = {}, j = {j}: {slope}",
                 D - 1
             );
@@ -664,4 +666,60 @@ fn adaptive_super_twisting_finds_a_sufficient_gain_without_knowing_the_bound() {
         AdaptiveSuperTwisting::<1>::new(&AdaptiveSuperTwistingOptions::new(1e-3, 2.0, 0.0)),
         Err(ControlError::InvalidParameter { name: "band", .. })
     ));
+}
+
+/// Max |z_j − f^{(j)}| over t ∈ [10 s, 30 s] for f = sin t plus uniform noise in [−ε, ε]
+/// (seeded), at τ = 2·10⁻⁴, small enough that the noise term dominates.
+fn differentiator_noise_errors<const D: usize>(epsilon: f64) -> [f64; D] {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let tau = 2e-4;
+    let mut d = RobustExactDifferentiator::<D>::new(1.0, tau, [0.0; D]).unwrap();
+    let mut worst = [0.0_f64; D];
+    let steps = (30.0 / tau).round() as usize;
+    for k in 0..steps {
+        let t = k as f64 * tau;
+        let z = d.update(t.sin() + epsilon * rng.random_range(-1.0..=1.0));
+        let next = t + tau;
+        if next >= 10.0 {
+            for (j, (w, zj)) in worst.iter_mut().zip(z).enumerate() {
+                let exact = (next + j as f64 * std::f64::consts::FRAC_PI_2).sin();
+                *w = w.max((zj - exact).abs());
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn differentiator_errors_scale_with_noise_as_epsilon_to_the_n_minus_i_plus_one_over_n_plus_one() {
+    // (RED.4) with measurement noise |η| ≤ ε: |z_j − f^{(j)}| = O(ε^{(n−j+1)/(n+1)}), swept over
+    // ε from 10⁻⁶ to 2.56·10⁻⁴ (a factor 256).
+    fn check<const D: usize>() {
+        let noise = [1e-6, 4e-6, 1.6e-5, 6.4e-5, 2.56e-4];
+        let errors: Vec<[f64; D]> = noise
+            .iter()
+            .map(|&e| differentiator_noise_errors::<D>(e))
+            .collect();
+        let n1 = D as f64;
+        for j in 0..D {
+            let e: Vec<f64> = errors.iter().map(|e| e[j]).collect();
+            let slope = log_log_slope(&noise, &e);
+            let expected = (n1 - j as f64) / n1;
+            eprintln!(
+                "noise, n = {}, j = {j}: fitted {slope:.3}, expected {expected:.3}",
+                D - 1
+            );
+            // The orders are as small as 1/4, so the tolerance is relative: 0.1 + 15 % of
+            // the expected order (a flat error, slope 0, fails for every j).
+            assert!(
+                (slope - expected).abs() <= 0.1 + 0.15 * expected,
+                "n = {}, j = {j}: {slope} {e:?}",
+                D - 1
+            );
+        }
+    }
+    check::<2>();
+    check::<3>();
+    check::<4>();
 }
