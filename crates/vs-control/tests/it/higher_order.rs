@@ -496,10 +496,8 @@ fn differentiator_errors_scale_as_tau_to_the_n_minus_i_plus_one() {
         eprintln!("order {}: fitted {orders:?}", D - 1);
         for (j, slope) in orders.iter().enumerate() {
             let expected = (D - j) as f64;
-            // The orders are as small as 1/4, so the tolerance is relative: 0.1 + 15 % of
-            // the expected order (a flat error, slope 0, fails for every j).
             assert!(
-                (slope - expected).abs() <= 0.1 + 0.15 * expected,
+                (slope - expected).abs() <= ORDER_TOLERANCE,
                 "n = {}, j = {j}: {slope}",
                 D - 1
             );
