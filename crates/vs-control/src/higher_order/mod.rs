@@ -14,6 +14,8 @@
 //! - [`twisting`]: the twisting controller of Levant (1993) with its gain conditions.
 //! - [`adaptive`]: adaptive-gain super-twisting (Shtessel, Taleb and Plestan 2012), for a
 //!   perturbation whose bound is not known.
+//! - [`terminal`]: terminal and non-singular terminal surfaces and the non-singular
+//!   terminal law for a second-order channel.
 //! - [`sign_law`]: the first-order sign law, explicit and implicit (Acary and Brogliato
 //!   2010).
 //! - [`gao`]: Gao's discrete reaching law (Gao, Wang and Homaifa 1995) on the exact
@@ -37,6 +39,7 @@ pub mod quasi_continuous;
 pub mod regulator;
 pub mod sign_law;
 pub mod super_twisting;
+pub mod terminal;
 pub mod twisting;
 
 pub use adaptive::{AdaptiveSuperTwisting, AdaptiveSuperTwistingOptions};
@@ -50,4 +53,5 @@ pub use quasi_continuous::QuasiContinuous;
 pub use regulator::{SignLawRegulator, SlidingVariableRegulator, SuperTwistingRegulator};
 pub use sign_law::SignLaw;
 pub use super_twisting::SuperTwisting;
+pub use terminal::{NonSingularTerminalController, TerminalExponents};
 pub use twisting::{Twisting, TwistingBounds};

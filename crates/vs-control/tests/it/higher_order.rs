@@ -721,3 +721,44 @@ fn differentiator_errors_scale_with_noise_as_epsilon_to_the_n_minus_i_plus_one_o
     check::<3>();
     check::<4>();
 }
+
+#[test]
+fn non_singular_terminal_law_reaches_the_origin_in_the_time_the_surface_gives() {
+    // ẍ = u + d (the example's d, |d| ≤ D = 0.8), β = 1, p/q = 5/3, η = 0.5, τ = 1 ms. Once
+    // s is (practically) zero at t_r, (T.3) says x reaches 0 by t_r + |x(t_r)|^{2/5}/(3/5 β^{3/5});
+    // the sampled loop is allowed 10 % and 50 ms more, and "reached" means |x| ≤ 10⁻³.
+    use vs_control::higher_order::{NonSingularTerminalController, TerminalExponents};
+    use vs_sim::signals::{LoadDisturbance, Signal};
+    let sys = super_twisting::double_integrator().unwrap();
+    let e = TerminalExponents::new(5, 3).unwrap();
+    let controller = NonSingularTerminalController::new(1.0, e, 0.8, 0.5, 1e-3).unwrap();
+    let probe = controller;
+    let mut sim = ClosedLoop::builder_from_state_space(&sys, 1e-4, controller)
+        .unwrap()
+        .initial_state(Vector2::new(1.0, 0.0))
+        .disturbance(
+            LoadDisturbance::new(
+                SVector::<f64, 2>::new(0.0, 1.0),
+                Signal::from_fn(super_twisting::disturbance),
+            )
+            .unwrap(),
+        )
+        .build()
+        .unwrap();
+    let r = sim
+        .run_result(&RunOptions::new(10.0).with_decimation(10))
+        .unwrap();
+    let s = r.diagnostics.column("S1").unwrap();
+    let x = r.plant_states.channel(0).unwrap();
+    let k_r = s.iter().position(|v| v.abs() <= 1e-2).unwrap();
+    let t_r = r.time[k_r];
+    let bound = t_r + 1.1 * probe.time_to_origin(x[k_r]) + 0.05;
+    let k_0 = x.iter().position(|v| v.abs() <= 1e-3).unwrap();
+    eprintln!(
+        "terminal: s reached at {t_r:.3} s, x at {:.3} s, bound {bound:.3} s",
+        r.time[k_0]
+    );
+    assert!(r.time[k_0] <= bound, "{} > {bound}", r.time[k_0]);
+    let tail = x.len() / 2;
+    assert!(x[tail..].iter().all(|v| v.abs() <= 1e-3));
+}
