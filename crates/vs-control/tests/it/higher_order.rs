@@ -762,3 +762,45 @@ fn non_singular_terminal_law_reaches_the_origin_in_the_time_the_surface_gives() 
     let tail = x.len() / 2;
     assert!(x[tail..].iter().all(|v| v.abs() <= 1e-3));
 }
+
+/// Max |σ| over t ∈ [10 s, 20 s] for `σ̈ = u + d(t)` (the example's d, |d| ≤ 0.8) when only
+/// σ is measured: the first-order differentiator (L = α + 0.8 bounds |σ̈| since |u| ≤ α)
+/// estimates σ̇ for the quasi-continuous controller of order 2 with α = 4.
+fn output_feedback_accuracy(tau: f64) -> f64 {
+    let alpha = 4.0;
+    let law = QuasiContinuous::<2>::new(alpha, tau).unwrap();
+    let mut red = RobustExactDifferentiator::<2>::new(alpha + 0.8, tau, [1.0, 0.0]).unwrap();
+    let (mut x, mut v) = (1.0_f64, 0.0_f64);
+    let h = tau / 10.0;
+    let steps = (20.0 / tau).round() as usize;
+    let mut worst = 0.0_f64;
+    // The estimate of σ̇ at t_k is the differentiator's prediction from the sample before.
+    let mut estimate = red.estimates();
+    for k in 0..steps {
+        let u = law.control(&[x, estimate[1]]);
+        estimate = red.update(x);
+        for m in 0..10 {
+            let t = k as f64 * tau + m as f64 * h;
+            let a = u + super_twisting::disturbance(t + 0.5 * h);
+            x += h * v + 0.5 * h * h * a;
+            v += h * a;
+        }
+        if (k + 1) as f64 * tau >= 10.0 {
+            worst = worst.max(x.abs());
+        }
+    }
+    worst
+}
+
+#[test]
+fn output_feedback_through_the_differentiator_keeps_the_order_tau_squared() {
+    // A 2-sliding controller fed by a differentiator of order r − 1 = 1 keeps |σ| = O(τ²)
+    // (Levant 2003, output feedback), fitted over τ from 1 ms to 16 ms.
+    let errors: Vec<f64> = PERIODS
+        .iter()
+        .map(|&p| output_feedback_accuracy(p))
+        .collect();
+    let slope = log_log_slope(&PERIODS, &errors);
+    eprintln!("output feedback: fitted {slope:.3}, {errors:?}");
+    assert!((slope - 2.0).abs() <= ORDER_TOLERANCE, "{slope} {errors:?}");
+}
