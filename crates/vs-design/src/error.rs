@@ -150,7 +150,7 @@ pub enum DesignError {
     },
     /// A pole is requested more often than the number of independent inputs allows.
     #[error(
-        "pole {pole} requested {multiplicity} times, but rank(B) = {rank_b} allows at most that many"
+        "pole {pole} requested {multiplicity} times, but rank(B) = {rank_b} allows at most {rank_b}"
     )]
     PoleMultiplicity {
         /// The repeated pole.
@@ -174,11 +174,14 @@ pub enum DesignError {
     },
     /// The achieved closed-loop poles miss the requested ones by more than the tolerance.
     #[error(
-        "placement missed the requested poles: relative error {accuracy:.3e} exceeds the tolerance {tolerance:.3e}"
+        "placement missed the requested poles: relative error {accuracy:.3e} exceeds the tolerance {tolerance:.3e} (relative backward error {backward_error:.3e})"
     )]
     PlacementInaccurate {
-        /// Largest relative distance between achieved and requested poles.
+        /// Largest relative distance between achieved and requested poles (normalised as
+        /// `Placement::accuracy`).
         accuracy: f64,
+        /// The relative backward error of the closed loop (as `Placement::backward_error`).
+        backward_error: f64,
         /// The tolerance set in the options.
         tolerance: f64,
         /// The closed-loop eigenvalues obtained.

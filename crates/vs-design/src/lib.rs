@@ -29,6 +29,7 @@
 //! ```
 
 pub mod augmentation;
+mod balance;
 pub mod controllability;
 pub mod dense;
 mod error;

@@ -157,6 +157,7 @@ pub fn design_switching_surface(
                     accuracy: d,
                     tolerance: options.placement.tolerance,
                     achieved: sliding.sliding_eigenvalues().to_vec(),
+                    backward_error: p.backward_error(),
                 });
             }
             d

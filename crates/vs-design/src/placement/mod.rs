@@ -14,8 +14,10 @@
 //! - a pair that is not completely controllable is split by the staircase decomposition,
 //!   placed on its controllable part and mapped back (`partial`).
 //!
-//! Every result is checked on the closed loop: its eigenvalues are recomputed from `A − B K`,
-//! and a miss beyond [`PlacementOptions::tolerance`] is an error, never a result.
+//! Every result is checked on the closed loop: its eigenvalues are recomputed from `A − B K`
+//! (formed in doubled precision, balanced, each eigenvalue refined by Newton's method with
+//! doubled-precision residuals, see `check`), and a miss beyond [`PlacementOptions::tolerance`]
+//! is an error, never a result.
 //!
 //! ```
 //! use vs_design::{Complex64, dense::from_rows};
@@ -30,6 +32,7 @@
 //! # Ok::<(), vs_design::DesignError>(())
 //! ```
 
+mod check;
 mod observer;
 mod partial;
 mod poles;
@@ -41,9 +44,7 @@ use num_complex::Complex64;
 
 use crate::DesignError;
 use crate::controllability::{RankOptions, kalman_decomposition};
-use crate::dense::{
-    check_finite, check_shape, check_square, eigenvalues, relative_spectrum_distance,
-};
+use crate::dense::{check_finite, check_shape, check_square};
 
 pub use observer::{ObserverPlacement, place_observer};
 pub use poles::{CONJUGATE_TOLERANCE, MULTIPLICITY_TOLERANCE, PoleSet};
@@ -54,7 +55,10 @@ pub enum PlacementMethod {
     /// [`PlacementMethod::Robust`] for every rank(B). With one input the admissible subspaces
     /// are lines, so this is the eigenvector formula `x_i ∈ ker U₁ᵀ(A − λ_i I)`, `K` from X; on
     /// random systems it met the tolerance slightly more often than the Hessenberg form of
-    /// Ackermann's formula, and it works when a requested pole is an eigenvalue of A.
+    /// Ackermann's formula, and it works when a requested pole is an eigenvalue of A. With
+    /// rank(B) = 1, a robust gain refused by the closed-loop check (`IllConditioned`,
+    /// `PlacementInaccurate`) is followed by [`PlacementMethod::ControllerHessenberg`];
+    /// [`Placement::method`] says which gave the result.
     Auto,
     /// Ackermann's formula `K = e_nᵀ 𝒞⁻¹ p(A)` with the controllability matrix 𝒞 (single input
     /// only). Refused with [`DesignError::IllConditioned`] when `cond(𝒞)` exceeds
@@ -150,10 +154,12 @@ pub struct Placement {
     uncontrollable_modes: Vec<Complex64>,
     achieved: Vec<Complex64>,
     accuracy: f64,
+    backward_error: f64,
     eigenvector_condition: f64,
     controllability_condition: Option<f64>,
     method: PlacementMethod,
     sweeps: usize,
+    converged: bool,
 }
 
 impl Placement {
@@ -170,13 +176,29 @@ impl Placement {
     pub fn uncontrollable_modes(&self) -> &[Complex64] {
         &self.uncontrollable_modes
     }
-    /// The eigenvalues of `A − B K`, recomputed from the closed loop, sorted.
+    /// The eigenvalues of `A − B K`, recomputed from the closed loop, sorted: the eigenvalues
+    /// of the balanced closed loop (formed in doubled precision), each refined by Newton's
+    /// method with doubled-precision residuals, so that they are those of `A − B K` for the
+    /// returned K to about ε relative, even where the eigenvector condition is large.
     pub fn achieved(&self) -> &[Complex64] {
         &self.achieved
     }
-    /// Relative distance between [`Placement::achieved`] and requested ∪ uncontrollable modes.
+    /// Relative pole error: the largest distance between [`Placement::achieved`] and
+    /// requested ∪ uncontrollable modes under a one-to-one matching, divided by
+    /// `max(1, max |requested|)` (the normalisation of
+    /// [`crate::dense::relative_spectrum_distance`] and of MATLAB `place`'s `prec`). At most
+    /// [`PlacementOptions::tolerance`].
     pub fn accuracy(&self) -> f64 {
         self.accuracy
+    }
+    /// Relative backward error of the closed loop: over the requested poles λ (with the
+    /// uncontrollable modes), the largest `σ_min(M − λ I) / (‖A_bal‖_F + ‖(B K)_bal‖_F)`, M the
+    /// closed loop balanced by a diagonal similarity D of powers of two and `X_bal = D⁻¹ X D`.
+    /// It is the relative size of the smallest perturbation of the closed loop that makes every
+    /// requested pole exact; together with [`Placement::eigenvector_condition`] it bounds, to
+    /// first order, the pole error a double-precision gain can guarantee.
+    pub fn backward_error(&self) -> f64 {
+        self.backward_error
     }
     /// 2-norm condition number of the eigenvector matrix (unit columns) of the controllable part
     /// of the closed loop: the sensitivity of the placed poles to perturbations.
@@ -197,6 +219,14 @@ impl Placement {
     pub fn sweeps(&self) -> usize {
         self.sweeps
     }
+    /// Whether the robust method's sweeps stopped by their own rule (`ln |det X|` levelled
+    /// off) rather than at [`PlacementOptions::max_sweeps`]. Always `true` for the
+    /// single-input methods, which do not iterate. A gain from an unconverged iteration is
+    /// still checked like any other; its eigenvectors may just be less well conditioned than
+    /// more sweeps would make them.
+    pub fn converged(&self) -> bool {
+        self.converged
+    }
 }
 
 /// What a method returns for the controllable part.
@@ -204,6 +234,7 @@ struct PartialGain {
     gain: Mat<f64>,
     controllability_condition: Option<f64>,
     sweeps: usize,
+    converged: bool,
 }
 
 /// Places the poles of `A − B K`.
@@ -236,8 +267,32 @@ pub fn place_poles(
     place_requested(a, b, &poles.to_poles(), options)
 }
 
-/// [`place_poles`] on a request already in complex form.
+/// [`place_poles`] on a request already in complex form. With [`PlacementMethod::Auto`], a
+/// robust gain that the check refuses is followed by the Hessenberg form when rank(B) = 1
+/// (where that method applies), and the first refusal is returned when that fails too.
 fn place_requested(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    poles: &[Complex64],
+    options: &PlacementOptions,
+) -> Result<Placement, DesignError> {
+    let first = place_with(a, b, poles, options);
+    match first {
+        Err(DesignError::PlacementInaccurate { .. } | DesignError::IllConditioned { .. })
+            if options.method == PlacementMethod::Auto =>
+        {
+            let alternative = PlacementOptions {
+                method: PlacementMethod::ControllerHessenberg,
+                ..*options
+            };
+            place_with(a, b, poles, &alternative).or(first)
+        }
+        other => other,
+    }
+}
+
+/// [`place_requested`] with one method.
+fn place_with(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     poles: &[Complex64],
@@ -292,6 +347,7 @@ fn place_requested(
             gain: Mat::zeros(rank_b, 0),
             controllability_condition: None,
             sweeps: 0,
+            converged: true,
         }
     } else {
         match method {
@@ -335,42 +391,24 @@ fn place_requested(
             limit: options.max_condition,
         });
     }
-    let closed = a - b * &gain;
     let mut target = assigned.clone();
     target.extend_from_slice(&modes);
-    let (achieved, accuracy) = check_spectrum(closed.as_ref(), &target, options.tolerance)?;
+    let check = check::check_closed_loop(a, b, gain.as_ref(), &target, options.tolerance)?;
     let mut requested = assigned;
     crate::dense::sort_eigenvalues(&mut requested);
     Ok(Placement {
         gain,
         requested,
         uncontrollable_modes: modes,
-        achieved,
-        accuracy,
+        achieved: check.achieved,
+        accuracy: check.accuracy,
+        backward_error: check.backward_error,
         eigenvector_condition,
         controllability_condition,
         method,
         sweeps: part.sweeps,
+        converged: part.converged,
     })
-}
-
-/// Recomputes the eigenvalues of a closed loop, compares them with the target, and refuses a
-/// miss beyond `tolerance`.
-fn check_spectrum(
-    closed: MatRef<'_, f64>,
-    target: &[Complex64],
-    tolerance: f64,
-) -> Result<(Vec<Complex64>, f64), DesignError> {
-    let achieved = eigenvalues(closed)?;
-    let accuracy = relative_spectrum_distance(&achieved, target);
-    if accuracy.is_nan() || accuracy > tolerance {
-        return Err(DesignError::PlacementInaccurate {
-            accuracy,
-            tolerance,
-            achieved,
-        });
-    }
-    Ok((achieved, accuracy))
 }
 
 /// 2-norm condition number of the eigenvector matrix of `m`, columns scaled to unit length

@@ -7,7 +7,8 @@
 use faer::{Mat, MatRef};
 use num_complex::Complex64;
 
-use super::{Placement, PlacementMethod, PlacementOptions, check_spectrum, place_poles};
+use super::check::check_closed_loop;
+use super::{Placement, PlacementMethod, PlacementOptions, place_poles};
 use crate::DesignError;
 use crate::PoleSet;
 use crate::dense::{check_finite, check_shape};
@@ -35,11 +36,13 @@ impl ObserverPlacement {
     pub fn unobservable_modes(&self) -> &[Complex64] {
         self.dual.uncontrollable_modes()
     }
-    /// The eigenvalues of `A − L C`, recomputed from that matrix, sorted.
+    /// The eigenvalues of `A − L C`, recomputed from that matrix (balanced and refined, as for
+    /// [`Placement::achieved`]), sorted.
     pub fn achieved(&self) -> &[Complex64] {
         &self.achieved
     }
-    /// Relative distance between [`ObserverPlacement::achieved`] and requested ∪ unobservable.
+    /// Relative distance between [`ObserverPlacement::achieved`] and requested ∪ unobservable,
+    /// normalised as [`Placement::accuracy`].
     pub fn accuracy(&self) -> f64 {
         self.accuracy
     }
@@ -102,10 +105,10 @@ pub fn place_observer(
     }
     let dual = place_poles(a.transpose(), c.transpose(), poles, options)?;
     let gain = dual.gain().transpose().to_owned();
-    let closed = a - &gain * c;
     let mut target = dual.requested().to_vec();
     target.extend_from_slice(dual.uncontrollable_modes());
-    let (achieved, accuracy) = check_spectrum(closed.as_ref(), &target, options.tolerance)?;
+    let check = check_closed_loop(a, gain.as_ref(), c, &target, options.tolerance)?;
+    let (achieved, accuracy) = (check.achieved, check.accuracy);
     Ok(ObserverPlacement {
         gain,
         achieved,

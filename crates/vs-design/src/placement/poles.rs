@@ -58,7 +58,8 @@ impl PoleSet for Vec<f64> {
 pub const CONJUGATE_TOLERANCE: f64 = 1e-12;
 
 /// Relative distance within which two requested poles count as the same pole for the
-/// multiplicity check: `|λ − μ| ≤ MULTIPLICITY_TOLERANCE · max(1, |λ|, |μ|)`. Poles this close
+/// multiplicity check: `|λ − μ| ≤ MULTIPLICITY_TOLERANCE · max(1, |λ|, |μ|)`, applied
+/// transitively (a chain of poles each this close to the next is one cluster). Poles this close
 /// have eigenvectors that the closed loop cannot keep apart with fewer inputs than copies.
 pub const MULTIPLICITY_TOLERANCE: f64 = 1e-8;
 
@@ -128,15 +129,45 @@ pub(crate) fn pair_up(poles: &[Complex64]) -> Result<Vec<Slot>, DesignError> {
     Ok(slots)
 }
 
-/// Refuses a pole requested more than `rank_b` times (within [`MULTIPLICITY_TOLERANCE`]).
+/// Whether two poles count as the same pole: `|λ − μ| ≤ MULTIPLICITY_TOLERANCE · max(1, |λ|, |μ|)`.
+fn close(p: Complex64, q: Complex64) -> bool {
+    (p - q).norm() <= MULTIPLICITY_TOLERANCE * p.norm().max(q.norm()).max(1.0)
+}
+
+/// The cluster of each pole: the connected components of the relation [`close`], so that
+/// closeness is counted transitively (−2, −2 − 2e-8, −2 − 4e-8 is one cluster of three, though
+/// the outer two are 4e-8 apart). Each entry is the index of the cluster's first member.
+pub(crate) fn clusters(poles: &[Complex64]) -> Vec<usize> {
+    let mut id: Vec<usize> = (0..poles.len()).collect();
+    // Relabel until stable: O(n³) at worst, for n poles of one system.
+    let mut changed = true;
+    while changed {
+        changed = false;
+        for (i, &p) in poles.iter().enumerate() {
+            for (j, &q) in poles.iter().enumerate() {
+                if close(p, q) {
+                    let (a, b) = (id.get(i).copied(), id.get(j).copied());
+                    if let (Some(a), Some(b)) = (a, b) {
+                        if b < a {
+                            if let Some(slot) = id.get_mut(i) {
+                                *slot = b;
+                                changed = true;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    id
+}
+
+/// Refuses a cluster of more than `rank_b` poles (poles within [`MULTIPLICITY_TOLERANCE`] of
+/// each other, counted transitively, see [`clusters`]).
 pub(crate) fn check_multiplicity(poles: &[Complex64], rank_b: usize) -> Result<(), DesignError> {
-    for &p in poles {
-        let multiplicity = poles
-            .iter()
-            .filter(|q| {
-                (p - **q).norm() <= MULTIPLICITY_TOLERANCE * p.norm().max(q.norm()).max(1.0)
-            })
-            .count();
+    let ids = clusters(poles);
+    for (i, &p) in poles.iter().enumerate() {
+        let multiplicity = ids.iter().filter(|&&c| Some(&c) == ids.get(i)).count();
         if multiplicity > rank_b {
             return Err(DesignError::PoleMultiplicity {
                 pole: p,
@@ -194,6 +225,26 @@ mod tests {
             Err(DesignError::PoleMultiplicity {
                 multiplicity: 2,
                 rank_b: 1,
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn multiplicity_is_counted_transitively() {
+        let p = [
+            c(-2.0, 0.0),
+            c(-2.0 - 2e-8, 0.0),
+            c(-2.0 - 4e-8, 0.0),
+            c(-5.0, 0.0),
+        ];
+        assert_eq!(clusters(&p), vec![0, 0, 0, 3]);
+        assert!(check_multiplicity(&p, 3).is_ok());
+        assert!(matches!(
+            check_multiplicity(&p, 2),
+            Err(DesignError::PoleMultiplicity {
+                multiplicity: 3,
+                rank_b: 2,
                 ..
             })
         ));

@@ -41,7 +41,7 @@ use faer::{Accum, Col, Conj, Mat, MatMut, MatRef, Par};
 use num_complex::Complex64;
 
 use super::PartialGain;
-use super::poles::{MULTIPLICITY_TOLERANCE, Slot};
+use super::poles::{Slot, clusters};
 use crate::DesignError;
 use std::f64::consts::FRAC_1_SQRT_2;
 
@@ -115,7 +115,9 @@ pub(super) fn knv0(
     let mut best_measure = frobenius_condition(x.as_ref(), x_inv.as_ref(), &vectors);
     let mut best = x.clone();
     let mut sweeps = 0;
+    let mut converged = true;
     if n > 1 {
+        converged = false;
         let mut work = Workspace {
             z: Mat::zeros(n, 2),
             delta: Mat::zeros(n, 2),
@@ -140,6 +142,7 @@ pub(super) fn knv0(
             // Method 0 raises |det X| (unit columns) at every step; stop when it levels off.
             let progress = log_det - start_log_det;
             if best_measure.is_finite() && progress < SWEEP_IMPROVEMENT {
+                converged = true;
                 break;
             }
         }
@@ -185,6 +188,7 @@ pub(super) fn knv0(
         gain: k,
         controllability_condition: None,
         sweeps,
+        converged,
     })
 }
 
@@ -200,16 +204,15 @@ fn initial_vectors(
     let mut vectors = Vec::with_capacity(slots.len());
     let mut x = Mat::<f64>::zeros(n, n);
     let mut column = 0usize;
+    // Copies of a repeated pole: earlier members of the same cluster (counted transitively,
+    // as the multiplicity check does).
+    let values: Vec<Complex64> = slots.iter().map(|&s| slot_value(s)).collect();
+    let ids = clusters(&values);
     for (i, &slot) in slots.iter().enumerate() {
-        let lambda = slot_value(slot);
-        let copies = slots
+        let copies = ids
             .iter()
             .take(i)
-            .filter(|&&o| {
-                let mu = slot_value(o);
-                (mu - lambda).norm()
-                    <= MULTIPLICITY_TOLERANCE * lambda.norm().max(mu.norm()).max(1.0)
-            })
+            .filter(|&&c| Some(&c) == ids.get(i))
             .count();
         let basis = admissible_subspace(at_u1, u1, slot, n);
         let d = basis.dim();

@@ -121,6 +121,7 @@ fn finish(k: Vec<f64>, controllability_condition: Option<f64>) -> Result<Partial
         gain,
         controllability_condition,
         sweeps: 0,
+        converged: true,
     })
 }
 

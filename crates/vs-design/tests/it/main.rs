@@ -14,5 +14,6 @@ mod placement_errors;
 mod placement_random;
 mod placement_reference;
 mod placement_reference_data;
+mod placement_suite;
 mod regular_form_props;
 mod support;

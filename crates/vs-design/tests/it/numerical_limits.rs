@@ -14,7 +14,9 @@ use vs_design::placement::{Placement, PlacementMethod, PlacementOptions, place_p
 use vs_design::{Complex64, DesignError};
 
 use crate::placement_random::random_partially_controllable;
-use crate::support::{closed_loop, independent_eigenvalues, relative_error};
+use crate::support::{
+    accurate_closed_loop_eigenvalues, closed_loop, independent_eigenvalues, relative_error,
+};
 
 const METHODS: [PlacementMethod; 3] = [
     PlacementMethod::Ackermann,
@@ -66,17 +68,19 @@ fn widely_scaled(n: usize, m: usize, k: i32) -> (Mat<f64>, Mat<f64>, Vec<f64>) {
 }
 
 /// Eigenvalues of `S⁻¹ (A − B K) S` (S = diag(scales), powers of two: no rounding in the
-/// scaling), by nalgebra.
+/// scaling), as the accurate eigenvalues of the balanced pair `(S⁻¹ A S, S⁻¹ B)` under the gain
+/// `K S` (`support::accurate_closed_loop_eigenvalues`, nalgebra).
 fn balanced_closed_loop_eigenvalues(
     a: &Mat<f64>,
     b: &Mat<f64>,
     k: MatRef<'_, f64>,
     scales: &[f64],
 ) -> Vec<Complex64> {
-    let cl = closed_loop(a.as_ref(), b.as_ref(), k);
     let n = a.nrows();
-    let balanced = Mat::from_fn(n, n, |i, j| cl[(i, j)] * scales[j] / scales[i]);
-    independent_eigenvalues(balanced.as_ref())
+    let a_b = Mat::from_fn(n, n, |i, j| a[(i, j)] * scales[j] / scales[i]);
+    let b_b = Mat::from_fn(n, b.ncols(), |i, j| b[(i, j)] / scales[i]);
+    let k_b = Mat::from_fn(k.nrows(), n, |i, j| k[(i, j)] * scales[j]);
+    accurate_closed_loop_eigenvalues(a_b.as_ref(), b_b.as_ref(), k_b.as_ref())
 }
 
 /// 2-norm condition number of the controllability matrix, by nalgebra's SVD.
@@ -161,7 +165,7 @@ fn check_placed(outcome: &Outcome, what: &str) {
 fn chains_of_integrators_are_placed_accurately_or_refused() {
     // Per n: every method places for k ≤ all_placed, every method refuses for k ≥ all_refused
     // (measured; the onset lies in between and differs by method).
-    let limits = [(3, 10, 15), (4, 7, 9), (5, 4, 5), (6, 2, 3)];
+    let limits = [(3, 15, 18), (4, 8, 11), (5, 5, 8), (6, 3, 5)];
     for (n, all_placed, all_refused) in limits {
         let poles = ladder(n);
         for k in 1..=24 {
@@ -198,14 +202,14 @@ fn chains_of_integrators_are_placed_accurately_or_refused() {
     }
 }
 
-/// For the chain the single-input gains are exact to rounding (the balanced closed loop hits
-/// the poles to ~1e-15) while the reported accuracy, computed from the unbalanced closed loop,
-/// grows to ~1e-6: the accuracy check, not the gain, is what fails first.
+/// For the chain the single-input gains are exact to rounding, and the check now sees it: the
+/// reported accuracy (refined eigenvalues of the balanced closed loop) agrees with the exact
+/// reference, and the requests the unbalanced check refused (cond 𝒞 from 6.7e7 to 1.7e10) are
+/// placed under the default options.
 #[test]
-fn single_input_gains_on_the_chain_are_better_than_reported() {
+fn single_input_gains_on_the_chain_are_reported_as_accurate_as_they_are() {
     let poles = ladder(3);
-    let mut worst_ratio = f64::INFINITY;
-    for k in 6..=11 {
+    for k in 6..=17 {
         let (a, b, scales) = chain(3, k);
         for method in [
             PlacementMethod::Ackermann,
@@ -216,36 +220,19 @@ fn single_input_gains_on_the_chain_are_better_than_reported() {
                 &balanced_closed_loop_eigenvalues(&a, &b, p.gain(), &scales),
                 &poles,
             );
+            println!(
+                "k = {k}, {method:?}: reported {:.1e}, true {error:.1e}, backward {:.1e}",
+                p.accuracy(),
+                p.backward_error()
+            );
             assert!(error < 1e-14, "k = {k}, {method:?}: {error:e}");
-            worst_ratio = worst_ratio.min(p.accuracy() / error.max(f64::EPSILON));
+            assert!(
+                p.accuracy() < 1e-14,
+                "k = {k}, {method:?}: {:e}",
+                p.accuracy()
+            );
+            assert!(p.backward_error() < 1e-15);
         }
-    }
-    // At k = 11 (cond 𝒞 = 4.2e6) the reported accuracy is 6e-7 against a true 2e-15.
-    assert!(worst_ratio > 10.0, "{worst_ratio}");
-    // The requests the default refuses as inaccurate (cond 𝒞 from 6.7e7 to 1.7e10), placed
-    // with the accuracy check switched off: the gains are right all the same.
-    let relaxed = PlacementOptions {
-        tolerance: 1e300,
-        ..options(PlacementMethod::Ackermann)
-    };
-    for k in 13..=17 {
-        let (a, b, scales) = chain(3, k);
-        assert!(matches!(
-            place_poles(
-                a.as_ref(),
-                b.as_ref(),
-                &poles,
-                &options(PlacementMethod::Ackermann)
-            ),
-            Err(DesignError::PlacementInaccurate { .. })
-        ));
-        let p = place_poles(a.as_ref(), b.as_ref(), &poles, &relaxed).unwrap();
-        let error = relative_error(
-            &balanced_closed_loop_eigenvalues(&a, &b, p.gain(), &scales),
-            &poles,
-        );
-        println!("k = {k}: reported {:.1e}, true {error:.1e}", p.accuracy());
-        assert!(error < 1e-13, "k = {k}: {error:e}");
     }
 }
 
@@ -261,7 +248,7 @@ fn hilbert_state_matrices_are_placed_accurately_or_refused() {
         for method in METHODS {
             let outcome = classify(
                 place_poles(a.as_ref(), b.as_ref(), &poles, &options(method)),
-                |p| independent_eigenvalues(closed_loop(a.as_ref(), b.as_ref(), p.gain()).as_ref()),
+                |p| accurate_closed_loop_eigenvalues(a.as_ref(), b.as_ref(), p.gain()),
                 &poles,
             );
             row += &format!(" {method:?} {outcome:?};");
@@ -275,8 +262,8 @@ fn hilbert_state_matrices_are_placed_accurately_or_refused() {
                     "{what}"
                 );
             }
-            // Measured: placed up to n = 3 (cond 4.6e2), refused from n = 4 (cond 4.2e5).
-            assert_eq!(matches!(outcome, Outcome::Placed { .. }), n <= 3, "{what}");
+            // Measured: placed up to n = 4 (cond 4.2e5), refused from n = 5 (cond 6.1e9).
+            assert_eq!(matches!(outcome, Outcome::Placed { .. }), n <= 4, "{what}");
         }
         println!("{row}");
     }
@@ -420,12 +407,12 @@ fn near_repeated_poles_lose_accuracy_as_the_inverse_separation() {
             ..
         })
     ));
-    // The count is per pole, not transitive: −2, −2 − 2e-8, −2 − 4e-8 is "2 copies" (each
-    // pole has one neighbour within 1e-8 · |λ|), though all three lie within 4e-8.
+    // The count is transitive: −2, −2 − 2e-8, −2 − 4e-8 is three copies (each pole has a
+    // neighbour within 1e-8 · |λ|, and all three lie within 4e-8).
     assert!(matches!(
         place_cluster(1, 3, 2e-8),
         Err(DesignError::PoleMultiplicity {
-            multiplicity: 2,
+            multiplicity: 3,
             rank_b: 1,
             ..
         })

@@ -200,8 +200,10 @@ fn outcome_errors() {
             accuracy,
             tolerance,
             achieved,
+            backward_error,
         }) => {
             assert!(accuracy > tolerance && accuracy < 1e-10);
+            assert!(backward_error < 1e-14, "{backward_error:e}");
             assert_eq!(achieved.len(), 4);
         }
         other => panic!("expected PlacementInaccurate, got {other:?}"),

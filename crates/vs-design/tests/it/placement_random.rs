@@ -19,15 +19,16 @@ use vs_design::placement::{PlacementOptions, place_poles};
 use vs_design::{Complex64, DesignError};
 
 use crate::support::{
-    closed_loop, independent_eigenvalues, random_orthogonal, random_poles, relative_error,
+    accurate_closed_loop_eigenvalues, random_orthogonal, random_poles, relative_error,
     uniform_matrix,
 };
 
-/// Independent check: the code guarantees `accuracy ≤ 1e-6` with faer's eigenvalues; nalgebra's
-/// eigenvalues of the same closed loop differ from faer's by rounding amplified by the
-/// eigenvalue condition (≤ 1e12 by the refusal rule, ~1e4 in practice), so they are held to
-/// ten times the tolerance.
-const INDEPENDENT_TOLERANCE: f64 = 1e-5;
+/// Independent check: the code guarantees `accuracy ≤ 1e-6` from refined eigenvalues; the
+/// test's own refined eigenvalues (`support::accurate_closed_loop_eigenvalues`, nalgebra) of
+/// the same closed loop agree with them to rounding, so they are held to the tolerance plus a
+/// margin of 1 %. (Plain double-precision eigenvalues would not do: at an eigenvector
+/// condition of 1e7–1e10 they are off by more than the tolerance, for gains that meet it.)
+const INDEPENDENT_TOLERANCE: f64 = 1.01e-6;
 
 fn max_states(m: usize) -> usize {
     [0, 6, 10, 16, 20][m]
@@ -125,7 +126,7 @@ proptest! {
             Ok(p) => p,
             Err(e) => return accept_refusal(e),
         };
-        let ev = independent_eigenvalues(closed_loop(a.as_ref(), b.as_ref(), p.gain()).as_ref());
+        let ev = accurate_closed_loop_eigenvalues(a.as_ref(), b.as_ref(), p.gain());
         let err = relative_error(&ev, &poles);
         prop_assert!(err <= INDEPENDENT_TOLERANCE, "n = {}, m = {m}: error {err:e}", a.nrows());
         prop_assert!(p.uncontrollable_modes().is_empty());
@@ -152,14 +153,14 @@ proptest! {
         prop_assert!(relative_error(p.uncontrollable_modes(), &modes) < 1e-8);
         let mut all = poles.clone();
         all.extend_from_slice(&modes);
-        let ev = independent_eigenvalues(closed_loop(a.as_ref(), b.as_ref(), p.gain()).as_ref());
+        let ev = accurate_closed_loop_eigenvalues(a.as_ref(), b.as_ref(), p.gain());
         prop_assert!(relative_error(&ev, &all) <= INDEPENDENT_TOLERANCE);
         // Requesting all n poles, the modes among them, gives the same spectrum.
         let q = match place_poles(a.as_ref(), b.as_ref(), &all, &options) {
             Ok(q) => q,
             Err(e) => return accept_refusal(e),
         };
-        let ev = independent_eigenvalues(closed_loop(a.as_ref(), b.as_ref(), q.gain()).as_ref());
+        let ev = accurate_closed_loop_eigenvalues(a.as_ref(), b.as_ref(), q.gain());
         prop_assert!(relative_error(&ev, &all) <= INDEPENDENT_TOLERANCE);
     }
 }
@@ -176,9 +177,7 @@ fn placement_accuracy_suite() {
             let (a, b, poles) = random_controllable(1000 * m as u64 + k, m);
             match place_poles(a.as_ref(), b.as_ref(), &poles, &PlacementOptions::default()) {
                 Ok(p) => {
-                    let ev = independent_eigenvalues(
-                        closed_loop(a.as_ref(), b.as_ref(), p.gain()).as_ref(),
-                    );
+                    let ev = accurate_closed_loop_eigenvalues(a.as_ref(), b.as_ref(), p.gain());
                     errors.push(relative_error(&ev, &poles));
                     conditions.push(p.eigenvector_condition());
                 }

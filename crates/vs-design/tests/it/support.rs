@@ -83,3 +83,117 @@ pub(crate) fn random_poles(rng: &mut ChaCha8Rng, count: usize) -> Vec<Complex64>
     }
     out
 }
+
+/// Eigenvalues of `A − B K` accurate to about ε relative whatever the eigenvector condition
+/// (κ ε ≪ 1): the closed loop formed with fused multiply-adds as hi + lo, nalgebra's
+/// eigenvalues and eigenvectors of hi as the start, then Newton on `(M − λ I) x = 0`,
+/// `x_s = 1`, with the residual summed in doubled precision and the corrections solved by
+/// nalgebra's LU. Written independently of the crate's check (which uses faer); checked against
+/// 40-digit mpmath eigenvalues on the committed suite (`placement_suite.rs`). A start that does
+/// not converge is kept as it is.
+pub(crate) fn accurate_closed_loop_eigenvalues(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    k: MatRef<'_, f64>,
+) -> Vec<Complex64> {
+    let n = a.nrows();
+    let two_sum = |x: f64, y: f64| {
+        let s = x + y;
+        let z = s - x;
+        (s, (x - (s - z)) + (y - z))
+    };
+    let mut hi = DMatrix::<f64>::zeros(n, n);
+    let mut lo = DMatrix::<f64>::zeros(n, n);
+    for i in 0..n {
+        for j in 0..n {
+            // a − Σ b k, exactly as a sum of the terms and their rounding errors.
+            let (mut s, mut c) = (a[(i, j)], 0.0);
+            for q in 0..b.ncols() {
+                let p = -b[(i, q)] * k[(q, j)];
+                let e = (-b[(i, q)]).mul_add(k[(q, j)], -p);
+                let (t, r) = two_sum(s, p);
+                s = t;
+                c += r + e;
+            }
+            let (h, l) = two_sum(s, c);
+            hi[(i, j)] = h;
+            lo[(i, j)] = l;
+        }
+    }
+    let starts = independent_eigenvalues(Mat::from_fn(n, n, |i, j| hi[(i, j)]).as_ref());
+    let hc = hi.map(|x| Complex64::new(x, 0.0));
+    starts
+        .iter()
+        .map(|&mu| {
+            // Start vector: inverse iteration from ones on (M − μ I), slightly shifted.
+            let shift = mu + Complex64::new(1e-10, 1e-10) * mu.norm().max(1.0);
+            let lu = (&hc - DMatrix::<Complex64>::identity(n, n) * shift).lu();
+            let mut x = nalgebra::DVector::<Complex64>::from_element(n, Complex64::new(1.0, 0.0));
+            for _ in 0..3 {
+                x = lu.solve(&x).unwrap_or(x.clone());
+                let m = x.iter().map(|v| v.norm()).fold(0.0, f64::max);
+                x /= Complex64::new(m, 0.0);
+            }
+            let s = x
+                .iter()
+                .enumerate()
+                .max_by(|p, q| p.1.norm().total_cmp(&q.1.norm()))
+                .unwrap()
+                .0;
+            let piv = x[s];
+            x /= piv;
+            let mut lambda = mu;
+            for _ in 0..8 {
+                let r = nalgebra::DVector::<Complex64>::from_fn(n, |i, _| {
+                    let (mut re, mut im, mut c_re, mut c_im) = (0.0, 0.0, 0.0, 0.0);
+                    let add = |acc: &mut f64, comp: &mut f64, u: f64, v: f64| {
+                        let p = u * v;
+                        let e = u.mul_add(v, -p);
+                        let (t, q) = two_sum(*acc, p);
+                        *acc = t;
+                        *comp += q + e;
+                    };
+                    for j in 0..n {
+                        for m in [hi[(i, j)], lo[(i, j)]] {
+                            add(&mut re, &mut c_re, m, x[j].re);
+                            add(&mut im, &mut c_im, m, x[j].im);
+                        }
+                    }
+                    add(&mut re, &mut c_re, -lambda.re, x[i].re);
+                    add(&mut re, &mut c_re, lambda.im, x[i].im);
+                    add(&mut im, &mut c_im, -lambda.re, x[i].im);
+                    add(&mut im, &mut c_im, -lambda.im, x[i].re);
+                    Complex64::new(re + c_re, im + c_im)
+                });
+                let mut j = DMatrix::<Complex64>::zeros(n + 1, n + 1);
+                j.view_mut((0, 0), (n, n))
+                    .copy_from(&(&hc - DMatrix::<Complex64>::identity(n, n) * lambda));
+                for i in 0..n {
+                    j[(i, n)] = -x[i];
+                }
+                j[(n, s)] = Complex64::new(1.0, 0.0);
+                let rhs = nalgebra::DVector::<Complex64>::from_fn(n + 1, |i, _| {
+                    if i < n {
+                        -r[i]
+                    } else {
+                        Complex64::new(0.0, 0.0)
+                    }
+                });
+                let Some(d) = j.lu().solve(&rhs) else {
+                    return mu;
+                };
+                if !d[n].re.is_finite() {
+                    return mu;
+                }
+                for i in 0..n {
+                    x[i] += d[i];
+                }
+                lambda += d[n];
+                if d[n].norm() <= 2.0 * f64::EPSILON * lambda.norm() {
+                    return lambda;
+                }
+            }
+            mu
+        })
+        .collect()
+}

@@ -1,0 +1,113 @@
+//! Diagonal balancing by powers of two (Parlett and Reinsch, "Balancing a matrix for
+//! calculation of eigenvalues and eigenvectors", Numer. Math. 13 (1969); LAPACK `xGEBAL`
+//! without the permutations).
+//!
+//! `D⁻¹ M D` with D a diagonal of powers of two has the eigenvalues of M and is formed without
+//! rounding; its row and column norms are brought within a factor 2 of each other, which
+//! removes the artificial ill-conditioning of badly scaled models (states in different units).
+//! Used before every eigenvalue and rank decision that the units of the states must not change:
+//! the placement check and the staircase.
+
+use faer::{Mat, MatRef};
+
+/// Most sweeps over the rows and columns (each sweep moves a scale by at least a factor 2; the
+/// usual count is below ten).
+const MAX_SWEEPS: usize = 200;
+
+/// Largest binary exponent of a scale, so that D and D⁻¹ stay finite and normal.
+const MAX_EXPONENT: i32 = 500;
+
+/// The diagonal D (its entries, powers of two) that balances the square matrix `m`, taking
+/// the rows of `coupled` (an n×k matrix sharing m's row space, e.g. B of a pair) into account:
+/// `D⁻¹ [M  coupled]` with columns of M scaled by D has row and column 1-norms of M within a
+/// factor 2 where that is possible. `coupled` may have no columns.
+pub(crate) fn balancing_scales(m: MatRef<'_, f64>, coupled: MatRef<'_, f64>) -> Vec<f64> {
+    let n = m.nrows();
+    let mut exponents = vec![0i32; n];
+    let scale = |e: i32| 2f64.powi(e);
+    let at = |v: &[i32], i: usize| v.get(i).copied().unwrap_or(0);
+    for _ in 0..MAX_SWEEPS {
+        let mut changed = false;
+        for i in 0..n {
+            let ei = at(&exponents, i);
+            // Off-diagonal column and row 1-norms of D⁻¹ M D at the present scales.
+            let mut c = 0.0;
+            let mut r = 0.0;
+            for j in 0..n {
+                if j != i {
+                    c += (m[(j, i)] * scale(ei - at(&exponents, j))).abs();
+                    r += (m[(i, j)] * scale(at(&exponents, j) - ei)).abs();
+                }
+            }
+            for j in 0..coupled.ncols() {
+                r += (coupled[(i, j)] * scale(-ei)).abs();
+            }
+            if !(c.is_finite() && r.is_finite()) || c == 0.0 || r == 0.0 {
+                continue;
+            }
+            let sum = c + r;
+            let mut e = 0i32;
+            let (mut cc, mut g) = (c, r / 2.0);
+            // The exponent e with c·2^e and r·2^{−e} within a factor 2 of each other.
+            while cc < g && ei + e < MAX_EXPONENT {
+                e += 1;
+                cc *= 4.0;
+                g /= 4.0;
+            }
+            g = r * 2.0;
+            while cc >= g && ei + e > -MAX_EXPONENT {
+                e -= 1;
+                cc /= 4.0;
+                g *= 4.0;
+            }
+            let f = scale(e);
+            if e != 0 && (c * f + r / f) < 0.95 * sum {
+                if let Some(slot) = exponents.get_mut(i) {
+                    *slot += e;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    exponents.into_iter().map(scale).collect()
+}
+
+/// `D⁻¹ M D` for D = diag(scales) (exact: the scales are powers of two).
+pub(crate) fn similarity(m: MatRef<'_, f64>, scales: &[f64]) -> Mat<f64> {
+    Mat::from_fn(m.nrows(), m.ncols(), |i, j| {
+        m[(i, j)] * scale_at(scales, j) / scale_at(scales, i)
+    })
+}
+
+fn scale_at(scales: &[f64], i: usize) -> f64 {
+    scales.get(i).copied().unwrap_or(1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_scaled_companion_matrix_is_brought_back_to_unit_scale() {
+        // S M0 S⁻¹ with S = diag(1, 2^20, 2^40): balancing undoes S up to a factor 2 per state.
+        let m0 = [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-6.0, -11.0, -6.0]];
+        let s = [1.0, 2f64.powi(20), 2f64.powi(40)];
+        let m = Mat::from_fn(3, 3, |i, j| s[i] * m0[i][j] / s[j]);
+        let d = balancing_scales(m.as_ref(), Mat::<f64>::zeros(3, 0).as_ref());
+        let balanced = similarity(m.as_ref(), &d);
+        let largest = (0..3)
+            .flat_map(|i| (0..3).map(move |j| (i, j)))
+            .map(|(i, j)| balanced[(i, j)].abs())
+            .fold(0.0, f64::max);
+        assert!(largest <= 64.0, "{largest}");
+        // Exact: the balanced matrix times the scales gives M back bit for bit.
+        for i in 0..3 {
+            for j in 0..3 {
+                assert_eq!(balanced[(i, j)] * d[i] / d[j], m[(i, j)]);
+            }
+        }
+    }
+}
