@@ -226,6 +226,18 @@ fn hysteresis_constructors_and_states() {
         )),
         "Δm_r"
     );
+    // c_r ± 300 % admits c_r < c_l: refused, naming Δc_r (an envelope was built from it before).
+    let wide = ParameterBox::new(k, &[(Parameter::CR, Deviation::Relative(3.0))]);
+    assert_eq!(name_of(wide), "Δc_r");
+    // Likewise c_b ≤ c_t over the box.
+    let gap = k.c_t - k.c_b;
+    assert_eq!(
+        name_of(ParameterBox::new(
+            k,
+            &[(Parameter::CB, Deviation::Absolute(1.5 * gap))]
+        )),
+        "Δc_b"
+    );
 }
 
 /// At a corner the two boundaries meet in exact arithmetic but not always in floating point:

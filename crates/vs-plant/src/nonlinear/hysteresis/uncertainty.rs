@@ -49,13 +49,15 @@ impl ParameterBox {
     /// listed twice keeps its last deviation.
     ///
     /// Every parameter set in the box must keep the slope conditions of the model:
-    /// `m_r, m_l, m_s, m_i > 0`, `m_t, m_b ≥ 0`, and `m_t, m_b` below `m_l, m_r`.
-    /// (Corner ordering is checked for the nominal set only.)
+    /// `m_r, m_l, m_s, m_i > 0`, `m_t, m_b ≥ 0`, and `m_t, m_b` below `m_l, m_r`; and the
+    /// intercept conditions `c_l < c_r` and `c_b ≤ c_t`. (Corner ordering is checked for the
+    /// nominal set only.)
     ///
     /// # Errors
     /// The errors of [`HysteresisParams::new`] for the nominal set;
     /// [`PlantError::InvalidParameter`] naming the deviation (`Δm_r`, …) that is negative,
-    /// non-finite, or so large that the box leaves the slope conditions.
+    /// non-finite, or so large that the box leaves the slope or intercept conditions (for the
+    /// intercepts, the deviation of the pair's member with the larger radius is named).
     pub fn new(
         nominal: HysteresisCoefficients,
         deviations: &[(Parameter, Deviation)],
@@ -101,6 +103,20 @@ impl ParameterBox {
                     "small enough that the slope stays below m_l and m_r over the box",
                 ));
             }
+        }
+        // The intercepts: every set in the box needs c_l < c_r and c_b ≤ c_t.
+        let wider = |p: Parameter, q: Parameter| if radius.get(p) >= radius.get(q) { p } else { q };
+        if high(Parameter::CL) >= low(Parameter::CR) {
+            return Err(too_large(
+                wider(Parameter::CR, Parameter::CL),
+                "small enough that c_l < c_r over the box",
+            ));
+        }
+        if high(Parameter::CB) > low(Parameter::CT) {
+            return Err(too_large(
+                wider(Parameter::CT, Parameter::CB),
+                "small enough that c_b <= c_t over the box",
+            ));
         }
         Ok(Self {
             nominal: params,
