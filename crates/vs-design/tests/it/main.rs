@@ -15,6 +15,7 @@ mod placement_errors;
 mod placement_random;
 mod placement_reference;
 mod placement_reference_data;
+mod placement_suite;
 mod quadratic_surface;
 mod quadratic_surface_reference_data;
 mod regular_form_props;
