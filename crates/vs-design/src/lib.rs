@@ -33,6 +33,7 @@
 //! ```
 
 pub mod augmentation;
+mod balance;
 pub mod controllability;
 pub mod dense;
 mod error;
