@@ -95,9 +95,10 @@ pub enum ControlError {
         role: &'static str,
         /// The channel index.
         channel: usize,
-        /// The refusal of vs-plant.
+        /// The refusal of vs-plant (boxed: it is the largest payload, and every result of
+        /// a loop step carries this enum's size).
         #[source]
-        source: PlantError,
+        source: Box<PlantError>,
     },
     /// A list has the wrong length (one entry per channel is expected).
     #[error("{what} has {found} entries, {expected} expected")]

@@ -15,7 +15,7 @@ fn in_channel(role: &'static str, channel: usize, source: PlantError) -> Control
     ControlError::HysteresisChannel {
         role,
         channel,
-        source,
+        source: Box::new(source),
     }
 }
 

@@ -351,16 +351,16 @@ fn observer_and_channels() {
         Err(ControlError::HysteresisChannel {
             role: "actuator",
             channel: 3,
-            source: PlantError::InitialOutputOutsideLoop { .. }
-        })
+            source,
+        }) if matches!(*source, PlantError::InitialOutputOutsideLoop { .. })
     ));
     assert!(matches!(
         ActuatorChannel::new(loop_box(0.1), 0, f64::NAN, 0.0),
         Err(ControlError::HysteresisChannel {
             role: "actuator",
             channel: 0,
-            source: PlantError::InvalidParameter { name: "v0", .. }
-        })
+            source,
+        }) if matches!(*source, PlantError::InvalidParameter { name: "v0", .. })
     ));
 }
 
@@ -490,8 +490,8 @@ fn output_zeroing_controllers() {
         Err(ControlError::HysteresisChannel {
             role: "actuator",
             channel: 0,
-            source: PlantError::InitialOutputOutsideLoop { .. }
-        })
+            source,
+        }) if matches!(*source, PlantError::InitialOutputOutsideLoop { .. })
     ));
     assert_eq!(
         parameter_of(with_actuator.mimo_controller::<3, 1>(-1.0, [(0.0, 0.0)])),

@@ -247,8 +247,8 @@ fn bad_input_is_refused_with_its_variant() {
         Err(ControlError::HysteresisChannel {
             role: "actuator",
             channel: 0,
-            source: vs_plant::PlantError::InitialOutputOutsideLoop { .. }
-        })
+            source,
+        }) if matches!(*source, vs_plant::PlantError::InitialOutputOutsideLoop { .. })
     ));
     // A complement that makes [N; C] singular, and an unstable L.
     let sys = rudder_to(LateralOutput::YawRate);
