@@ -376,14 +376,19 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
                 measured_output,
             };
             state.controller_output = self.controller.update(&measurement);
-            check_finite(t, "controller", state.controller_output.as_slice())?;
+            check_finite(
+                t,
+                "controller",
+                "output",
+                state.controller_output.as_slice(),
+            )?;
             if let Some(out) = diagnostics {
                 self.controller.diagnostics(out);
             }
         }
         state.until_sample -= 1;
         state.actuator_output = self.actuator.step(&state.controller_output);
-        check_finite(t, "actuator", state.actuator_output.as_slice())?;
+        check_finite(t, "actuator", "output", state.actuator_output.as_slice())?;
         Ok(Sampled {
             reference,
             measured_output,
@@ -437,8 +442,18 @@ impl<Plant, Model, Actuator, Sensor, Ctrl, const NP: usize, const NM: usize, con
         // states scanned entry by entry, for the block and index the error names.
         if !(state.plant_state.sum() + state.model_state.sum()).is_finite() {
             let t_next = state.time();
-            check_finite(t_next, self.plant.name(), state.plant_state.as_slice())?;
-            check_finite(t_next, self.model.name(), state.model_state.as_slice())?;
+            check_finite(
+                t_next,
+                self.plant.name(),
+                "state",
+                state.plant_state.as_slice(),
+            )?;
+            check_finite(
+                t_next,
+                self.model.name(),
+                "state",
+                state.model_state.as_slice(),
+            )?;
         }
         Ok(())
     }
@@ -487,12 +502,18 @@ fn sample_ratio(period: f64, h: f64) -> Result<usize, SimError> {
 
 /// Reports the first non-finite entry.
 #[inline]
-fn check_finite(time: f64, block: &'static str, values: &[f64]) -> Result<(), SimError> {
+fn check_finite(
+    time: f64,
+    block: &'static str,
+    quantity: &'static str,
+    values: &[f64],
+) -> Result<(), SimError> {
     match values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         None => Ok(()),
         Some((index, &value)) => Err(SimError::NonFiniteState {
             time,
             block,
+            quantity,
             index,
             value,
         }),

@@ -64,13 +64,16 @@ pub enum SimError {
         /// The loop's step (the plant's).
         expected: f64,
     },
-    /// A state turned NaN or infinite during a run.
-    #[error("state {index} of {block} is not finite ({value}) at t = {time}")]
+    /// A state or an output turned NaN or infinite during a run.
+    #[error("{quantity} {index} of {block} is not finite ({value}) at t = {time}")]
     NonFiniteState {
         /// The time at which it was detected (the end of the step that produced it).
         time: f64,
         /// Which block.
         block: &'static str,
+        /// What turned non-finite: `"state"` of the plant or the reference model, `"output"`
+        /// of the controller or the actuator.
+        quantity: &'static str,
         /// The index of the state.
         index: usize,
         /// The value found.

@@ -98,6 +98,7 @@ fn diverging_state_is_reported_with_time_block_and_index() {
         Err(SimError::NonFiniteState {
             time,
             block: "plant",
+            quantity: "state",
             index: 1,
             value,
         }) => {
@@ -143,12 +144,23 @@ fn non_finite_controller_output_is_reported() {
         controller: Faulty { period: 0.1 },
     };
     match sim.run(&config(1.0)) {
-        Err(SimError::NonFiniteState {
-            time,
-            block: "controller",
-            index: 0,
-            ..
-        }) => assert!((time - 0.6).abs() < 1e-12, "{time}"),
+        Err(
+            e @ SimError::NonFiniteState {
+                time,
+                block: "controller",
+                quantity: "output",
+                index: 0,
+                ..
+            },
+        ) => {
+            assert!((time - 0.6).abs() < 1e-12, "{time}");
+            // The message says what is wrong: an output of the controller, not a state.
+            assert!(
+                e.to_string()
+                    .starts_with("output 0 of controller is not finite"),
+                "{e}"
+            );
+        }
         other => panic!("unexpected {other:?}"),
     }
 }
