@@ -34,16 +34,16 @@ fn sensor_box(relative: f64) -> ParameterBox {
 
 fn sensor_nominal() -> HysteresisCoefficients {
     HysteresisCoefficients {
-        m_t: 0.3,
-        m_l: 1.2,
-        m_r: 1.0,
-        m_b: 0.25,
-        m_s: 1.0,
-        m_i: 1.0,
-        c_t: 0.02,
-        c_l: -0.02,
-        c_r: 0.02,
-        c_b: -0.02,
+        m_t: 0.35,
+        m_l: 1.3,
+        m_r: 1.1,
+        m_b: 0.3,
+        m_s: 1.05,
+        m_i: 0.95,
+        c_t: 0.025,
+        c_l: -0.015,
+        c_r: 0.025,
+        c_b: -0.03,
     }
 }
 

@@ -13,16 +13,16 @@ use vs_plant::nonlinear::{
 
 fn nominal() -> HysteresisCoefficients {
     HysteresisCoefficients {
-        m_t: 0.2,
-        m_l: 2.5,
-        m_r: 2.0,
-        m_b: 0.1,
-        m_s: 1.0,
-        m_i: 1.2,
-        c_t: 0.15,
-        c_l: -0.08,
-        c_r: 0.1,
-        c_b: -0.2,
+        m_t: 0.25,
+        m_l: 2.2,
+        m_r: 1.8,
+        m_b: 0.15,
+        m_s: 1.1,
+        m_i: 1.3,
+        c_t: 0.18,
+        c_l: -0.1,
+        c_r: 0.12,
+        c_b: -0.22,
     }
 }
 

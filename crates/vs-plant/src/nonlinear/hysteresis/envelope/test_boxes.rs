@@ -11,16 +11,16 @@ use crate::nonlinear::hysteresis::{
 /// The nominal coefficients of [`uncertain`].
 pub(super) fn nominal() -> HysteresisCoefficients {
     HysteresisCoefficients {
-        m_t: 0.2,
-        m_l: 2.5,
-        m_r: 2.0,
-        m_b: 0.1,
-        m_s: 1.0,
-        m_i: 1.2,
-        c_t: 0.15,
-        c_l: -0.08,
-        c_r: 0.1,
-        c_b: -0.2,
+        m_t: 0.25,
+        m_l: 2.2,
+        m_r: 1.8,
+        m_b: 0.15,
+        m_s: 1.1,
+        m_i: 1.3,
+        c_t: 0.18,
+        c_l: -0.1,
+        c_r: 0.12,
+        c_b: -0.22,
     }
 }
 
@@ -56,16 +56,16 @@ pub(super) fn vertices(bx: &ParameterBox) -> Vec<HysteresisParams> {
 /// A narrow loop (intercepts ±0.02, shallow top and bottom) under the same deviations.
 pub(super) fn sensor_box() -> ParameterBox {
     let k = HysteresisCoefficients {
-        m_t: 0.3,
-        m_l: 1.2,
-        m_r: 1.0,
-        m_b: 0.25,
-        m_s: 1.0,
-        m_i: 1.0,
-        c_t: 0.02,
-        c_l: -0.02,
-        c_r: 0.02,
-        c_b: -0.02,
+        m_t: 0.35,
+        m_l: 1.3,
+        m_r: 1.1,
+        m_b: 0.3,
+        m_s: 1.05,
+        m_i: 0.95,
+        c_t: 0.025,
+        c_l: -0.015,
+        c_r: 0.025,
+        c_b: -0.03,
     };
     let mut d = Vec::new();
     for p in Parameter::ALL {
