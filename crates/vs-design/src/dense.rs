@@ -61,7 +61,10 @@ pub fn check_finite(what: &'static str, m: MatRef<'_, f64>) -> Result<(), Design
 }
 
 /// Checks that `m` has the given shape.
-pub(crate) fn check_shape(
+///
+/// # Errors
+/// [`DesignError::DimensionMismatch`] naming `what`, the expected and the given shape.
+pub fn check_shape(
     what: &'static str,
     m: MatRef<'_, f64>,
     expected_rows: usize,

@@ -17,9 +17,10 @@ use faer::{Mat, MatRef};
 use vs_design::StateSpace;
 
 use super::gain::pseudo_inverse;
-use super::numerics::{check_matrix, check_shape};
+use super::numerics::check_matrix;
 use super::surface::SwitchingMatrix;
 use crate::ControlError;
+use vs_design::dense::check_shape;
 
 /// Relative tolerance of the reference-matching check: the residual
 /// `‖(I − B B⁺)[A_r − A, B_r]‖_F` may be at most this times `max(1, ‖[A_r − A, B_r]‖_F)`.

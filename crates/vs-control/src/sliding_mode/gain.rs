@@ -28,8 +28,9 @@
 use faer::{Mat, MatRef};
 use vs_design::StateSpace;
 
-use super::numerics::{check_shape, input_gain_inverse, non_negative, spectral_norm};
+use super::numerics::{input_gain_inverse, non_negative, spectral_norm};
 use crate::ControlError;
+use vs_design::dense::check_shape;
 
 /// Relative residual `‖(I − B B⁺) d‖/‖d‖` above which a disturbance column is unmatched.
 pub const MATCHING_TOLERANCE: f64 = 1e-9;

@@ -1,36 +1,15 @@
-//! Small dense helpers of the sliding-mode design on faer: shape checks, the spectral norm,
+//! Small dense helpers of the sliding-mode design on faer: a shape-and-finiteness check, the spectral norm,
 //! the reciprocal condition number and a checked inverse that names its condition.
 
 use faer::{Mat, MatRef};
 use vs_design::DesignError;
-use vs_design::dense::{check_finite, inverse};
+use vs_design::dense::{check_finite, check_shape, inverse};
 
 use crate::ControlError;
 
 /// Reciprocal condition `σ_min/σ_max` below which C B (or G B) counts as singular: the
 /// tolerance vs-design uses for C B in its sliding-mode analysis.
 pub(crate) const MIN_RCOND_INPUT_GAIN: f64 = 1e-12;
-
-/// Refuses a matrix that is not `rows × cols`.
-pub(crate) fn check_shape(
-    what: &'static str,
-    m: MatRef<'_, f64>,
-    rows: usize,
-    cols: usize,
-) -> Result<(), ControlError> {
-    if m.nrows() == rows && m.ncols() == cols {
-        Ok(())
-    } else {
-        Err(DesignError::DimensionMismatch {
-            what,
-            expected_rows: rows,
-            expected_cols: cols,
-            rows: m.nrows(),
-            cols: m.ncols(),
-        }
-        .into())
-    }
-}
 
 /// Checks shape and finiteness.
 pub(crate) fn check_matrix(

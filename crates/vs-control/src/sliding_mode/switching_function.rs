@@ -166,8 +166,8 @@ impl SwitchingFunction {
     /// refuses the non-finite state that produced it). Allocates nothing.
     #[inline]
     pub fn scaled_vector<const M: usize>(&self, s: &SVector<f64, M>, k: f64) -> SVector<f64, M> {
-        if matches!(self, Self::Sign) {
-            s.map(|si| {
+        match *self {
+            Self::Sign => s.map(|si| {
                 if si > 0.0 {
                     k
                 } else if si < 0.0 {
@@ -175,17 +175,9 @@ impl SwitchingFunction {
                 } else {
                     0.0
                 }
-            })
-        } else {
-            self.scaled_other(s, k)
+            }),
+            _ => self.apply_vector(s) * k,
         }
-    }
-
-    /// [`SwitchingFunction::scaled_vector`] of the continuous and vector functions, out of
-    /// line so that a law inlining the sign's few compares does not carry their code.
-    #[inline(never)]
-    fn scaled_other<const M: usize>(&self, s: &SVector<f64, M>, k: f64) -> SVector<f64, M> {
-        self.apply_vector(s) * k
     }
 }
 

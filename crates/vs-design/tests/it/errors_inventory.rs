@@ -8,7 +8,9 @@ use vs_design::controllability::{
     RankOptions, controllability, controllability_matrix, kalman_decomposition, observability,
     observability_decomposition,
 };
-use vs_design::dense::{check_finite, eigenvalues, from_nalgebra, from_rows, inverse, to_static};
+use vs_design::dense::{
+    check_finite, check_shape, eigenvalues, from_nalgebra, from_rows, inverse, to_static,
+};
 use vs_design::expm::zoh_discretise;
 use vs_design::model_following::erzberger;
 use vs_design::placement::{PlacementOptions, place_observer, place_poles};
@@ -38,6 +40,17 @@ fn double_integrator() -> (Mat<f64>, Mat<f64>) {
 
 #[test]
 fn dense_helpers() {
+    assert!(matches!(
+        check_shape("X", Mat::<f64>::zeros(2, 3).as_ref(), 3, 2),
+        Err(DesignError::DimensionMismatch {
+            what: "X",
+            expected_rows: 3,
+            expected_cols: 2,
+            rows: 2,
+            cols: 3,
+        })
+    ));
+    assert!(check_shape("X", Mat::<f64>::zeros(2, 3).as_ref(), 2, 3).is_ok());
     assert!(matches!(
         check_finite("X", with_nan(2, 3, (1, 2)).as_ref()),
         Err(DesignError::NonFinite {
