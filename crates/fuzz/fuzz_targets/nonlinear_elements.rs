@@ -28,8 +28,7 @@ use num_complex::Complex64;
 use vs_fuzz::{Num, checkable};
 use vs_plant::block::{ElementState, ScalarElement};
 use vs_plant::describing_function::{
-    FourierOptions, BacklashSine,
-    backlash_operating_point, describing_function, first_order_fit,
+    BacklashSine, FourierOptions, backlash_operating_point, describing_function, first_order_fit,
 };
 use vs_plant::nonlinear::{
     Backlash, DeadZone, Friction, FrictionSign, Hysteresis, HysteresisCoefficients,
@@ -201,7 +200,12 @@ fn check_first_order(n: Complex64, omega: f64) {
 fn check_backlash_functions(d: f64, m: f64, input: &Input) {
     let amplitude = input.amplitude.value();
     let omega = input.omega.value();
-    let Ok(n) = BacklashSine { half_width: d, slope: m, amplitude }.describing_function() else {
+    let Ok(n) = BacklashSine {
+        half_width: d,
+        slope: m,
+        amplitude,
+    }
+    .describing_function() else {
         return;
     };
     assert!(
@@ -219,13 +223,24 @@ fn check_backlash_functions(d: f64, m: f64, input: &Input) {
         n.norm()
     );
     check_first_order(n, omega);
-    if let Ok(fit) = BacklashSine { half_width: d, slope: m, amplitude }.first_order_fit(omega) {
+    if let Ok(fit) = (BacklashSine {
+        half_width: d,
+        slope: m,
+        amplitude,
+    })
+    .first_order_fit(omega)
+    {
         assert!(amplitude > d, "a fit for M ≤ D");
         if moderate(&[d, m, amplitude, omega]) && fit.gain > 1e-6 * m && fit.gain < m * (1.0 - 1e-6)
         {
             // The operating point of the fit gives back D/M and ω.
             if let Ok(op) = backlash_operating_point(fit, m) {
-                let again = BacklashSine { half_width: op.ratio, slope: m, amplitude: 1.0 }.first_order_fit(op.omega);
+                let again = BacklashSine {
+                    half_width: op.ratio,
+                    slope: m,
+                    amplitude: 1.0,
+                }
+                .first_order_fit(op.omega);
                 let Ok(again) = again else {
                     panic!("operating point {op:?} of {fit:?} has no fit: {again:?}");
                 };

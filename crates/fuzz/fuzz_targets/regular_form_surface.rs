@@ -24,7 +24,8 @@ use vs_design::regular_form::{RegularForm, RegularFormOptions};
 use vs_design::switching_surface::{SwitchingSurfaceOptions, design_switching_surface};
 use vs_fuzz::{
     ABS_FLOOR, CHECK_SCALE_LIMIT, Num, PoleRequest, all_finite, assert_places, checkable, dim,
-    distance, frobenius, matrix, poles, product, sigma_min_shifted, value_or,
+    distance, frobenius, matrix, poles, product, sigma_min_shifted, smallest_singular_value,
+    value_or,
 };
 
 #[derive(Debug, Arbitrary)]
@@ -142,8 +143,7 @@ fn rosenbrock_sigma_min(
         };
         Complex64::new(entry, 0.0) - shift
     });
-    let svd = nalgebra::linalg::SVD::try_new(shifted, false, false, f64::EPSILON, 10_000)?;
-    svd.singular_values.iter().copied().reduce(f64::min)
+    smallest_singular_value(&shifted)
 }
 
 fuzz_target!(|input: Input| {

@@ -14,8 +14,8 @@
 //!   is bit-identical to `run_without_trace` over the same horizon (when that row is
 //!   recorded); `run` and `run_without_trace` accept and refuse the same configurations;
 //! - `zoh_discretise`: Φ and Γ are finite and satisfy `A Γ = (Φ − I) B`; Φ agrees with
-//!   nalgebra's matrix exponential of `A h`, and `matrix_exponential(A)` with nalgebra's
-//!   `exp(A)`, for moderate norms.
+//!   the reference exponential of `A h` (a Taylor series with squaring, `vs_fuzz`), and
+//!   `matrix_exponential(A)` with the reference `e^A`, for moderate norms.
 
 #![no_main]
 
@@ -27,7 +27,9 @@ use vs_control::{Controller, LoopMeasurement};
 use vs_design::StateSpace;
 use vs_design::dense::from_rows;
 use vs_design::expm::{matrix_exponential, zoh_discretise};
-use vs_fuzz::{ABS_FLOOR, Num, all_finite, dim, distance, frobenius, matrix, product, to_nalgebra};
+use vs_fuzz::{
+    ABS_FLOOR, Num, all_finite, dim, distance, exponential_reference, frobenius, matrix, product,
+};
 use vs_plant::block::LinearSystem;
 use vs_sim::SimError;
 use vs_sim::closed_loop::{ClosedLoop, RunOptions};
@@ -330,10 +332,15 @@ fn check_zoh(input: &Input) {
             );
         }
         if na * h <= 5.0 && n > 0 {
-            let reference = (to_nalgebra(a.as_ref()) * h).exp();
-            let err = (to_nalgebra(phi.as_ref()) - &reference).norm();
-            let bound = 1e-10 * (2.0 * na * h).exp() * reference.norm().max(1.0);
-            assert!(err <= bound, "Φ differs from nalgebra's e^(Ah) by {err:e}");
+            let ah = Mat::from_fn(n, n, |i, j| a[(i, j)] * h);
+            if let Some(reference) = exponential_reference(ah.as_ref()) {
+                let err = distance(phi.as_ref(), reference.as_ref());
+                let bound = 1e-10 * (2.0 * na * h).exp() * frobenius(reference.as_ref()).max(1.0);
+                assert!(
+                    err <= bound,
+                    "Φ differs from the reference e^(Ah) by {err:e}"
+                );
+            }
         }
     }
     if let Ok(e) = matrix_exponential(a.as_ref()) {
@@ -343,10 +350,11 @@ fn check_zoh(input: &Input) {
             "non-finite matrix exponential accepted"
         );
         if na <= 5.0 && n > 0 {
-            let reference = to_nalgebra(a.as_ref()).exp();
-            let err = (to_nalgebra(e.as_ref()) - &reference).norm();
-            let bound = 1e-10 * (2.0 * na).exp() * reference.norm().max(1.0);
-            assert!(err <= bound, "e^A differs from nalgebra's by {err:e}");
+            if let Some(reference) = exponential_reference(a.as_ref()) {
+                let err = distance(e.as_ref(), reference.as_ref());
+                let bound = 1e-10 * (2.0 * na).exp() * frobenius(reference.as_ref()).max(1.0);
+                assert!(err <= bound, "e^A differs from the reference by {err:e}");
+            }
         }
     }
 }

@@ -25,6 +25,30 @@ use crate::dense::{
 /// Reciprocal condition below which CB is treated as singular.
 const MIN_RCOND_CB: f64 = 1e-12;
 
+/// `CB` told apart from a singular matrix by the rounding of its own product: the computed
+/// `C B` differs from the exact one by at most `γ_n |C| |B|` entrywise (`γ_n = nε/(1 − nε)`,
+/// n the inner dimension), so a smallest singular value at or below `γ_n ‖|C| |B|‖_F` is
+/// within rounding of zero and `(CB)⁻¹` has no correct digit, whatever CB's own condition
+/// (a 1 × 1 product of cancelling terms, `0.1 + 0.2 − 0.3`, is perfectly conditioned).
+/// Returns `σ_min(CB) / ‖|C| |B|‖_F` when it is at or below `γ_n`, `None` otherwise.
+fn cb_lost_to_rounding(
+    c: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    cb: MatRef<'_, f64>,
+) -> Result<Option<f64>, DesignError> {
+    let n = c.ncols() as f64;
+    let gamma = n * f64::EPSILON / (1.0 - n * f64::EPSILON).max(f64::EPSILON);
+    let c_abs = Mat::from_fn(c.nrows(), c.ncols(), |i, j| c[(i, j)].abs());
+    let b_abs = Mat::from_fn(b.nrows(), b.ncols(), |i, j| b[(i, j)].abs());
+    let scale = (&c_abs * &b_abs).norm_l2();
+    let smallest = singular_values(cb)?.last().copied().unwrap_or(0.0);
+    if scale > 0.0 && smallest <= gamma * scale {
+        Ok(Some(smallest / scale))
+    } else {
+        Ok(None)
+    }
+}
+
 /// The sliding-mode dynamics of (A, B) on the surface `C x = 0`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SlidingAnalysis {
@@ -174,7 +198,10 @@ impl SlidingAnalysis {
 ///
 /// # Errors
 /// Dimension and finiteness errors on A, B, C (C must be m×n); [`DesignError::Singular`]
-/// with `what = "CB"` when CB is singular, so no equivalent control exists.
+/// with `what = "CB"` when CB is singular, so no equivalent control exists: when its
+/// reciprocal condition is at most 1e-12, or when its smallest singular value is within the
+/// rounding error of the product `C B` (then `rcond` is that value over `‖|C| |B|‖_F`, at
+/// most `nε`).
 ///
 /// ```
 /// use vs_design::{dense::from_rows, sliding::sliding_mode_analysis};
@@ -205,6 +232,9 @@ pub fn sliding_mode_analysis(
     check_finite("B", b)?;
     check_finite("C", c)?;
     let cb = c * b;
+    if let Some(rcond) = cb_lost_to_rounding(c, b, cb.as_ref())? {
+        return Err(DesignError::Singular { what: "CB", rcond });
+    }
     let cb_inv = inverse("CB", cb.as_ref(), MIN_RCOND_CB)?;
     let projector = Mat::<f64>::identity(n, n) - b * &cb_inv * c;
     let equivalent_dynamics = &projector * a;
@@ -261,6 +291,26 @@ mod tests {
         assert!(relative_spectrum_distance(s.full_spectrum(), &want_full) < 1e-12);
         // C times the equivalent dynamics vanishes.
         assert!((c.as_ref() * s.equivalent_dynamics()).norm_l2() < 1e-12);
+    }
+
+    /// `C B = 0.1 + 0.2 − 0.3` is 5.55e-17 in floating point but 2.78e-17 for the exact
+    /// binary values: perfectly conditioned as a 1 × 1 matrix, yet without a correct digit;
+    /// before the rounding test it was accepted and `(CB)⁻¹` was off by a factor of two. The
+    /// same surface scaled so that the product is exact (`C = [1, 2, −2.5]`) is accepted.
+    #[test]
+    fn cb_within_rounding_of_zero_is_refused() {
+        let a = mat(&[&[0.0, 1.0, 0.0], &[0.0, 0.0, 1.0], &[-1.0, -2.0, -3.0]]);
+        let b = mat(&[&[1.0], &[1.0], &[1.0]]);
+        let c = mat(&[&[0.1, 0.2, -0.3]]);
+        match sliding_mode_analysis(a.as_ref(), b.as_ref(), c.as_ref()) {
+            Err(DesignError::Singular { what: "CB", rcond }) => {
+                assert!(rcond <= 3.0 * f64::EPSILON, "{rcond}");
+            }
+            other => panic!("{other:?}"),
+        }
+        let c = mat(&[&[1.0, 2.0, -2.5]]);
+        let s = sliding_mode_analysis(a.as_ref(), b.as_ref(), c.as_ref()).unwrap();
+        assert_eq!(s.cb()[(0, 0)], 0.5);
     }
 
     #[test]

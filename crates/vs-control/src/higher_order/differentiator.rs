@@ -95,7 +95,10 @@ impl<const D: usize> RobustExactDifferentiator<D> {
     /// # Errors
     /// [`ControlError::InvalidParameter`] named `"differentiator coefficient"` for a κ that
     /// is not finite and positive (or D = 0, named `"differentiator order"`),
-    /// `"lipschitz_bound"`, `"sample_period"` or `"initial state"` (non-finite).
+    /// `"lipschitz_bound"`, `"sample_period"` or `"initial state"` (non-finite); named
+    /// `"differentiator gain"` when a gain `κ_j L^{(j+1)/(n+1)}` or τ times it overflows, and
+    /// `"sample_period"` when the Taylor factor `τ^n / n!` of the discrete step overflows
+    /// (either would make the update NaN even from an exact estimate).
     pub fn with_coefficients(
         coefficients: [f64; D],
         lipschitz_bound: f64,
@@ -132,6 +135,27 @@ impl<const D: usize> RobustExactDifferentiator<D> {
         {
             *g = k * l.powf((j as f64 + 1.0) / n1);
             *e = (n1 - 1.0 - j as f64) / n1;
+            // The discrete step multiplies τ by the gain (by 0 at σ = 0): an infinite
+            // product would turn even an exact estimate into NaN.
+            if !(tau * *g).is_finite() {
+                return Err(ControlError::InvalidParameter {
+                    name: "differentiator gain",
+                    value: *g,
+                    requirement: "such that κ_j L^{(j+1)/(n+1)} and τ times it are finite",
+                });
+            }
+        }
+        // The Taylor factors τ^l / l! of (RED.3) multiply every estimate, zeros included.
+        let mut factor = 1.0_f64;
+        for l in 1..D {
+            factor *= tau / l as f64;
+        }
+        if !factor.is_finite() {
+            return Err(ControlError::InvalidParameter {
+                name: "sample_period",
+                value: tau,
+                requirement: "such that τ^n / n! is finite for the order n",
+            });
         }
         Ok(Self {
             gains,

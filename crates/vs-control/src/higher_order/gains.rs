@@ -48,12 +48,15 @@ impl GainCondition {
         if k2 <= l {
             return f64::INFINITY;
         }
+        // Products of square roots, each of a figure of the size of L or of a ratio: the
+        // products L (k2 + L) and L² underflow for L below about 1e-154 (certifying any k1) and
+        // overflow above about 1e154 (refusing the gains designed for L).
         match self {
-            Self::Levant => (4.0 * l * (k2 + l) / (k2 - l)).sqrt(),
+            Self::Levant => 2.0 * l.sqrt() * ((k2 + l) / (k2 - l)).sqrt(),
             // k2 − √(k2² − L²) = L² / (k2 + √(k2² − L²)), without cancellation.
             Self::QuadraticLyapunov => {
-                let root = ((k2 - l) * (k2 + l)).sqrt();
-                2.0 * (l * l / (k2 + root)).sqrt()
+                let root = (k2 - l).sqrt() * (k2 + l).sqrt();
+                2.0 * l.sqrt() * (l / (k2 + root)).sqrt()
             }
         }
     }
@@ -62,7 +65,10 @@ impl GainCondition {
     pub fn holds(&self, k1: f64, k2: f64, lipschitz_bound: f64) -> bool {
         let least = self.least_k1(k2, lipschitz_bound);
         match self {
-            Self::Levant => k1 >= least,
+            // Equality is admitted to rounding (4 ulps of the least k1), so that the gains
+            // designed with equality (`from_lipschitz_bound`) are certified whatever the
+            // rounding of √(12 L) against the least k1 computed from L.
+            Self::Levant => k1 >= least * (1.0 - 4.0 * f64::EPSILON),
             Self::QuadraticLyapunov => k1 > least,
         }
     }
@@ -108,6 +114,15 @@ impl SuperTwistingGains {
             GainCondition::Levant => ((12.0 * l).sqrt(), 2.0 * l),
             GainCondition::QuadraticLyapunov => (2.0 * (1.2 * l).sqrt(), 1.2 * l),
         };
+        // For the smallest subnormal L, 1.2 L rounds back to L and the gains would miss the
+        // condition they are designed for.
+        if !condition.holds(k1, k2, l) {
+            return Err(ControlError::InvalidParameter {
+                name: "lipschitz_bound",
+                value: l,
+                requirement: "large enough that the designed gains meet the condition                               (1.2 L rounds to L for the smallest subnormal L)",
+            });
+        }
         Self::new(k1, k2)
     }
 

@@ -141,7 +141,7 @@ impl SwitchingFunction {
         match *self {
             Self::Sign => sign(s),
             Self::BoundaryLayer { width } => (s / width).clamp(-1.0, 1.0),
-            Self::Sigmoid { delta } => s / (s.abs() + delta),
+            Self::Sigmoid { delta } => unit(s, s.abs(), delta),
             Self::Tanh { width } => (s / width).tanh(),
             Self::UnitVector { delta } => unit(s, s.abs(), delta),
         }
@@ -154,7 +154,18 @@ impl SwitchingFunction {
         match *self {
             Self::UnitVector { delta } => {
                 let norm = s.norm();
-                s.map(|si| unit(si, norm, delta))
+                if norm > 1e-150 && norm < 1e150 {
+                    return s.map(|si| unit(si, norm, delta));
+                }
+                // Out of the safe range (‖S‖ underflows, overflows or is not a number):
+                // `S / (‖S‖ + δ) = T / (‖T‖ + δ / t)` with `T = S / t`, t the largest |S_i|.
+                let largest = s.amax();
+                if largest == 0.0 || !largest.is_finite() {
+                    return s.map(|si| unit(si, norm, delta));
+                }
+                let t = s / largest;
+                let t_norm = t.norm();
+                t.map(|ti| unit(ti, t_norm, delta / largest))
             }
             _ => s.map(|si| self.apply(si)),
         }
@@ -194,14 +205,35 @@ pub(crate) fn sign(s: f64) -> f64 {
 }
 
 /// `s / (norm + δ)`, 0 when the denominator is 0 (then s = 0 as well).
+/// `s / (norm + δ)`, 0 when the denominator is 0. A sum that overflows (both near
+/// `f64::MAX`) is taken at half scale: the quotient itself is at most 1.
 #[inline]
 fn unit(s: f64, norm: f64, delta: f64) -> f64 {
     let denominator = norm + delta;
-    if denominator > 0.0 {
+    if denominator == f64::INFINITY && norm.is_finite() {
+        (0.5 * s) / (0.5 * norm + 0.5 * delta)
+    } else if denominator > 0.0 {
         s / denominator
     } else {
         0.0
     }
+}
+
+/// ‖S‖₂ without underflow or spurious overflow: the plain sum of squares when it is safely in
+/// range (the switching loop's usual case), otherwise scaled by the largest component. The
+/// plain norm of `(5e-324, 5e-324)` is 0 (its squares underflow) and of `(1e200, 0)` is ∞.
+/// (The unit-vector law itself scales S instead, since ‖S‖ may exceed `f64::MAX`.)
+#[inline]
+pub(crate) fn euclidean_norm<const M: usize>(s: &SVector<f64, M>) -> f64 {
+    let norm = s.norm();
+    if norm > 1e-150 && norm < 1e150 {
+        return norm;
+    }
+    let largest = s.amax();
+    if largest == 0.0 || !largest.is_finite() {
+        return norm;
+    }
+    largest * s.map(|si| si / largest).norm()
 }
 
 #[cfg(test)]

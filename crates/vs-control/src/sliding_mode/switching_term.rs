@@ -36,7 +36,7 @@ impl SwitchingTerm {
         let rho = k - self.gain.margin();
         let sigma = self.switching.apply_vector(s);
         let norm = if self.switching.is_vector() {
-            Some(s.norm())
+            Some(super::switching_function::euclidean_norm(s))
         } else {
             None
         };

@@ -899,3 +899,75 @@ fn output_feedback_through_the_differentiator_keeps_the_order_tau_squared() {
     eprintln!("output feedback: fitted {slope:.3}, {errors:?}");
     assert!((slope - 2.0).abs() <= ORDER_TOLERANCE, "{slope} {errors:?}");
 }
+
+/// Found by the `sliding_laws` fuzz target: parameters whose gains `κ_j L^{(j+1)/(n+1)}`, the
+/// products `τ κ_j L^{…}` or the Taylor factors `τ^n / n!` overflow were accepted, and the
+/// discrete update then turned the exact estimate of a constant signal into NaN (`0 · ∞`).
+/// Each is now refused; the largest parameters that do not overflow still keep a constant.
+#[test]
+fn differentiator_refuses_overflowing_gains_and_steps() {
+    let name = |r: Result<RobustExactDifferentiator<4>, ControlError>| match r {
+        Err(ControlError::InvalidParameter { name, .. }) => name,
+        other => panic!("{other:?}"),
+    };
+    // κ_3 L = 1e10 · 1e300 overflows.
+    let r = RobustExactDifferentiator::<4>::with_coefficients([1e10; 4], 1e300, 0.01, [0.0; 4]);
+    assert_eq!(name(r), "differentiator gain");
+    // The gain κ_3 L is finite, τ times it is not.
+    assert_eq!(
+        name(RobustExactDifferentiator::<4>::new(1e300, 1e10, [0.0; 4])),
+        "differentiator gain"
+    );
+    // τ³ / 3! ≈ 1.7e311 overflows for τ = 1e104, with a small L.
+    assert_eq!(
+        name(RobustExactDifferentiator::<4>::new(1e-300, 1e104, [0.0; 4])),
+        "sample_period"
+    );
+    // Just inside: τ = 1e102 (τ³/6 ≈ 1.7e305) and L = 1e-300 keep the constant 3 exactly.
+    let mut d = RobustExactDifferentiator::<4>::new(1e-300, 1e102, [3.0, 0.0, 0.0, 0.0]).unwrap();
+    for _ in 0..3 {
+        assert_eq!(d.update(3.0), [3.0, 0.0, 0.0, 0.0]);
+    }
+}
+
+/// Found by the `sliding_laws` fuzz target: the least k1 of (ST.3) and (ST.4) was formed from
+/// `L (k2 + L)` and `L²`, which underflow for tiny L (any k1 was then certified, the
+/// recommended tuning included, at L = 6.27e-322) and overflow for huge L (the gains designed
+/// for L = 1e200 were refused by their own condition).
+#[test]
+fn gain_conditions_hold_at_the_ends_of_the_range() {
+    for l in [6.27e-322, 1e-200, 1e200] {
+        let tuned = SuperTwistingGains::recommended(l).unwrap();
+        for condition in [GainCondition::Levant, GainCondition::QuadraticLyapunov] {
+            assert!(
+                tuned.certify(l, condition).is_err(),
+                "{condition:?}, L = {l:e}"
+            );
+            let designed = SuperTwistingGains::from_lipschitz_bound(l, condition).unwrap();
+            assert!(
+                designed.certify(l, condition).is_ok(),
+                "{condition:?}, L = {l:e}"
+            );
+        }
+    }
+    // (ST.4) at L = 1e-200, k2 = 2e-200: k1 > 2 √(L² / (k2 + √(k2² − L²))) ≈ 1.04e-100.
+    let low = SuperTwistingGains::new(1e-101, 2e-200).unwrap();
+    assert!(
+        low.certify(1e-200, GainCondition::QuadraticLyapunov)
+            .is_err()
+    );
+    let enough = SuperTwistingGains::new(1.1e-100, 2e-200).unwrap();
+    assert!(
+        enough
+            .certify(1e-200, GainCondition::QuadraticLyapunov)
+            .is_ok()
+    );
+    // For L = 5e-324, 1.2 L rounds to L: no gains meet (ST.4), and the design says so.
+    assert!(matches!(
+        SuperTwistingGains::from_lipschitz_bound(5e-324, GainCondition::QuadraticLyapunov),
+        Err(ControlError::InvalidParameter {
+            name: "lipschitz_bound",
+            ..
+        })
+    ));
+}

@@ -10,6 +10,7 @@ mod allocation;
 mod chattering;
 mod errors_inventory;
 mod examples;
+mod fuzz_corpus;
 mod gain_search;
 mod higher_order;
 mod integral_action;

@@ -279,3 +279,51 @@ fn integral_surface_starts_at_zero_and_keeps_the_nominal_loop() {
         "deviation {deviation}, offset {static_offset}"
     );
 }
+
+/// Found by the `sliding_laws` fuzz target: the unit-vector law took ‖S‖ as a plain sum of
+/// squares, which underflows for tiny S (‖(5e-324, 5e-324)‖ came out 0, so δ = 5e-324 gave
+/// the "unit" vector (1, 1) of norm √2) and overflows for huge S (the unit vector of (1e200, 0)
+/// came out 0); the sigmoid's `|s| + δ` overflowed near `f64::MAX` (σ(MAX) = 0 for δ = MAX,
+/// where the value is 1/2).
+#[test]
+fn unit_vector_and_sigmoid_hold_at_the_ends_of_the_range() {
+    use nalgebra::Vector2;
+    use vs_control::sliding_mode::SwitchingFunction;
+    let tiny = f64::from_bits(1);
+    let uv = SwitchingFunction::unit_vector(tiny).unwrap();
+    let out = uv.apply_vector(&Vector2::new(tiny, tiny));
+    // S / (‖S‖ + δ) = 1 / (√2 + 1) each (δ equals each component).
+    assert!(
+        (out[0] - 1.0 / (2f64.sqrt() + 1.0)).abs() < 1e-15 && out[0] == out[1],
+        "{out:?}"
+    );
+    let exact = SwitchingFunction::unit_vector(0.0).unwrap();
+    let out = exact.apply_vector(&Vector2::new(3e-170, -4e-170));
+    assert!(
+        (out[0] - 0.6).abs() < 1e-15 && (out[1] + 0.8).abs() < 1e-15,
+        "{out:?}"
+    );
+    let out = exact.apply_vector(&Vector2::new(1e200, 0.0));
+    assert_eq!(out, Vector2::new(1.0, 0.0));
+    let out = exact.apply_vector(&Vector2::new(-3e300, 4e300));
+    assert!(
+        (out[0] + 0.6).abs() < 1e-15 && (out[1] - 0.8).abs() < 1e-15,
+        "{out:?}"
+    );
+    let sigmoid = SwitchingFunction::sigmoid(f64::MAX).unwrap();
+    assert_eq!(sigmoid.apply(f64::MAX), 0.5);
+    assert_eq!(sigmoid.apply(-f64::MAX), -0.5);
+}
+
+/// Also found by the fuzz target: a vector whose norm exceeds `f64::MAX` (three components of
+/// −`f64::MAX`) had the unit vector 0; it is `−(1, 1, 1)/√3`.
+#[test]
+fn unit_vector_of_a_vector_beyond_the_largest_norm() {
+    use nalgebra::Vector3;
+    use vs_control::sliding_mode::SwitchingFunction;
+    let uv = SwitchingFunction::unit_vector(3.978761075e-315).unwrap();
+    let out = uv.apply_vector(&Vector3::new(-f64::MAX, -f64::MAX, -f64::MAX));
+    for x in out.iter() {
+        assert!((x + 1.0 / 3f64.sqrt()).abs() < 1e-15, "{out:?}");
+    }
+}

@@ -12,6 +12,7 @@ mod eigenstructure;
 mod eigenstructure_example;
 mod eigenstructure_reference_data;
 mod errors_inventory;
+mod fuzz_corpus;
 mod lq_surface_example;
 mod numerical_limits;
 mod output_surface;

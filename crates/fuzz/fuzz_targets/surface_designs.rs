@@ -1,0 +1,8 @@
+//! See `vs_fuzz::surfaces` (`src/surfaces.rs`): the inputs, calls and checks of this target, shared with
+//! the test that replays its committed seeds in `cargo test`.
+
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| vs_fuzz::surfaces::check(data));
