@@ -7,11 +7,12 @@ use num_complex::Complex64;
 
 use super::CareOptions;
 use super::balance::{balanced_eigenvalues, scale};
+use super::doubling::doubling;
 use super::input::check;
-use super::refine::{condition, newton, residual, symmetrise};
+use super::refine::{closed_loop_schur, condition, newton, residual, symmetrise};
 use super::schur::{complex_schur, reorder};
 use crate::DesignError;
-use crate::controllability::kalman_decomposition;
+use crate::controllability::uncontrollable_modes;
 
 /// The stabilising solution X of a CARE and the figures that say how good it is.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,9 +26,25 @@ pub struct CareSolution {
     condition_estimate: f64,
     inverse_separation: f64,
     basis_rcond: f64,
+    method: CareMethod,
+}
+
+/// Which method gave the first solution of a [`CareSolution`] (before refinement).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CareMethod {
+    /// The structure-preserving doubling algorithm on the scaled equation, accepted after its
+    /// checks (the fast path).
+    Doubling,
+    /// The ordered Schur form of the scaled Hamiltonian (Laub's method), used when the
+    /// doubling iteration is not accepted.
+    Schur,
 }
 
 impl CareSolution {
+    /// The method that gave the first solution.
+    pub fn method(&self) -> CareMethod {
+        self.method
+    }
     /// The stabilising solution X (n×n, symmetric positive semidefinite).
     pub fn x(&self) -> MatRef<'_, f64> {
         self.x.as_ref()
@@ -45,7 +62,8 @@ impl CareSolution {
     pub fn relative_residual(&self) -> f64 {
         self.relative_residual
     }
-    /// The relative residual of the Schur solution, before refinement.
+    /// The relative residual of the first solution (doubling or Schur, see
+    /// [`CareSolution::method`]), before refinement.
     pub fn schur_relative_residual(&self) -> f64 {
         self.schur_relative_residual
     }
@@ -72,6 +90,10 @@ impl CareSolution {
 
 /// Solves `Aᵀ X + X A − X B R⁻¹ Bᵀ X + Q = 0` for its stabilising solution.
 ///
+/// The doubling algorithm is tried first and its result kept only when it passes the Schur
+/// method's tests (see [`CareMethod`]); the Schur method otherwise decides, so the errors
+/// below are those of the Schur method.
+///
 /// # Errors
 /// Dimension and finiteness errors on A (n×n, n ≥ 1), B (n×m, m ≥ 1), Q (n×n) and R (m×m);
 /// [`DesignError::InvalidOption`] for a bad tolerance; [`DesignError::NotSymmetric`] for Q or
@@ -92,11 +114,8 @@ pub fn solve_care(
     let checked = check(a, b, q, r, options)?;
     let n = checked.n;
     let g = checked.g;
-    let kalman = kalman_decomposition(a, b, &options.rank)?;
-    if let Some(mode) = kalman
-        .uncontrollable_modes()
-        .iter()
-        .copied()
+    if let Some(mode) = uncontrollable_modes(a, b, &options.rank)?
+        .into_iter()
         .filter(|l| l.re >= 0.0)
         .max_by(|x, y| x.re.total_cmp(&y.re))
     {
@@ -109,8 +128,37 @@ pub fn solve_care(
         (false, true) => -scaled.q[(i - n, j)],
         (false, false) => -scaled.a[(j - n, i - n)],
     });
-    let mut schur = complex_schur(h.as_ref())?;
     let tolerance = options.imaginary_axis_tolerance * h.norm_l2();
+    let input = Input {
+        a,
+        b,
+        q,
+        g: g.as_ref(),
+        r_inv_bt: checked.r_inv_bt.as_ref(),
+        options,
+    };
+    if let Some(x_hat) = doubling(scaled.a.as_ref(), scaled.g.as_ref(), scaled.q.as_ref()) {
+        // Accepted only if the Schur method would accept it too: no closed-loop pole within
+        // the imaginary-axis tolerance (the Hamiltonian's spectrum is ±λ(A − G X)), a basis
+        // [I; X̂] of the stable subspace that is not singular to working precision, and a
+        // stable closed loop after refinement. Otherwise the Schur method decides.
+        let basis_rcond = graph_basis_rcond(x_hat.as_ref())?;
+        if basis_rcond > f64::EPSILON {
+            let x0 = symmetrise(scaled.unscale(x_hat.as_ref()).as_ref());
+            if crate::dense::check_finite("X", x0.as_ref()).is_ok() {
+                if let Ok(solution) = finish(&input, x0, basis_rcond, CareMethod::Doubling) {
+                    let near_axis = solution
+                        .closed_loop_poles
+                        .iter()
+                        .any(|l| l.re.abs() <= tolerance);
+                    if !near_axis {
+                        return Ok(solution);
+                    }
+                }
+            }
+        }
+    }
+    let mut schur = complex_schur(h.as_ref())?;
     if let Some(eigenvalue) = schur
         .eigenvalues()
         .into_iter()
@@ -152,11 +200,32 @@ pub fn solve_care(
     let x_hat = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (x_c[(i, j)].re + x_c[(j, i)].re));
     let x0 = symmetrise(scaled.unscale(x_hat.as_ref()).as_ref());
     crate::dense::check_finite("X", x0.as_ref())?;
-    let (_, schur_relative_residual) = residual(a, g.as_ref(), q, x0.as_ref());
-    let (x, relative_residual, refinement_steps) =
-        newton(a, g.as_ref(), q, x0, options.refinement_steps)?;
-    let gain = &checked.r_inv_bt * &x;
-    let closed = a - b * &gain;
+    finish(&input, x0, basis_rcond, CareMethod::Schur)
+}
+
+/// The data the two methods share.
+struct Input<'a> {
+    a: MatRef<'a, f64>,
+    b: MatRef<'a, f64>,
+    q: MatRef<'a, f64>,
+    g: MatRef<'a, f64>,
+    r_inv_bt: MatRef<'a, f64>,
+    options: &'a CareOptions,
+}
+
+/// Refinement, gain, closed-loop poles and figures of a first solution `x0`.
+fn finish(
+    input: &Input<'_>,
+    x0: Mat<f64>,
+    basis_rcond: f64,
+    method: CareMethod,
+) -> Result<CareSolution, DesignError> {
+    let (a, g, q) = (input.a, input.g, input.q);
+    let (_, schur_relative_residual) = residual(a, g, q, x0.as_ref());
+    let refined = newton(a, g, q, x0, input.options.refinement_steps)?;
+    let x = refined.x;
+    let gain = input.r_inv_bt * &x;
+    let closed = a - input.b * &gain;
     let closed_loop_poles = balanced_eigenvalues(closed.as_ref())?;
     if let Some(worst) = closed_loop_poles
         .iter()
@@ -168,16 +237,37 @@ pub fn solve_care(
             max_real_part: worst,
         });
     }
-    let (inverse_separation, condition_estimate) = condition(a, g.as_ref(), q, x.as_ref())?;
+    // The Schur form of the final closed loop, if the refinement left one, serves the
+    // condition estimate.
+    let schur = match refined.schur {
+        Some(s) => s,
+        None => closed_loop_schur(a, g, x.as_ref())?,
+    };
+    let (inverse_separation, condition_estimate) = condition(&schur, a, g, q, x.as_ref())?;
     Ok(CareSolution {
         x,
         gain,
         closed_loop_poles,
-        relative_residual,
+        relative_residual: refined.relative_residual,
         schur_relative_residual,
-        refinement_steps,
+        refinement_steps: refined.kept,
         condition_estimate,
         inverse_separation,
         basis_rcond,
+        method,
     })
+}
+
+/// Reciprocal 2-norm condition number of U1 for the orthonormal basis `[U1; U2]` of the
+/// graph of X̂ (symmetric): `U1 = (I + X̂²)^{-1/2}` up to an orthogonal factor, so its singular
+/// values are `1/√(1 + μ²)` over the eigenvalues μ of X̂, the figure the Schur method reports.
+fn graph_basis_rcond(x_hat: MatRef<'_, f64>) -> Result<f64, DesignError> {
+    let mu = x_hat
+        .self_adjoint_eigenvalues(faer::Side::Lower)
+        .map_err(|_| DesignError::NoConvergence {
+            what: "symmetric eigenvalue decomposition",
+        })?;
+    let max = mu.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let min = mu.iter().fold(f64::INFINITY, |m, x| m.min(x.abs()));
+    Ok(((1.0 + min * min) / (1.0 + max * max)).sqrt())
 }

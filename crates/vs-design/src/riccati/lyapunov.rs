@@ -67,58 +67,106 @@ pub(crate) fn solve(
     what: &'static str,
 ) -> Result<Mat<f64>, DesignError> {
     let n = f.nrows();
-    let t = &schur.t;
     let u = &schur.z;
     let fc = Mat::<c64>::from_fn(n, n, |i, j| c64::new(f[(i, j)], 0.0));
     let rhs = u.adjoint() * &fc * u;
+    let y = solve_triangular(schur, &rhs, side, what)?;
+    let zc = u * &y * u.adjoint();
+    Ok(Mat::from_fn(n, n, |i, j| zc[(i, j)].re))
+}
+
+/// The same equation in the coordinates of the Schur form: with `A = U T Uᴴ`, `Ẑ = Uᴴ Z U`
+/// and `F̂ = Uᴴ F U`, `Tᴴ Ẑ + Ẑ T = F̂` (`Transposed`) or `T Ẑ + Ẑ Tᴴ = F̂` (`Direct`), solved
+/// column by column; the map is unitary, so Frobenius norms are those of the original
+/// equation. Errors as [`solve`].
+pub(crate) fn solve_triangular(
+    schur: &ComplexSchur,
+    rhs: &Mat<c64>,
+    side: Side,
+    what: &'static str,
+) -> Result<Mat<c64>, DesignError> {
+    let t = &schur.t;
+    let n = t.nrows();
     let scale = t.as_ref().norm_max().max(f64::MIN_POSITIVE);
     let tiny = f64::EPSILON * scale;
+    let zero = c64::new(0.0, 0.0);
     let mut y = Mat::<c64>::zeros(n, n);
-    let mut worst = f64::INFINITY;
+    let mut r = vec![zero; n];
+    // The denominator of least modulus (tracked by its squared modulus, no `hypot` per entry).
+    let mut worst_sq = f64::INFINITY;
+    let mut worst_den = c64::new(f64::INFINITY, 0.0);
+    let mut track = |den: c64| {
+        let d2 = den.norm_sqr();
+        if d2 < worst_sq || d2.is_nan() {
+            worst_sq = d2;
+            worst_den = den;
+        }
+    };
     match side {
         Side::Transposed => {
-            // (Tᴴ + t_jj I) y_j = rhs_j − Σ_{k<j} y_k t_kj, forward substitution.
+            // (Tᴴ + t_jj I) y_j = rhs_j − Σ_{k<j} y_k t_kj, by forward substitution; column i
+            // of T holds the entries t_li (l < i) of row i of Tᴴ.
             for j in 0..n {
-                for i in 0..n {
-                    let mut r = rhs[(i, j)];
-                    for k in 0..j {
-                        r -= y[(i, k)] * t[(k, j)];
+                r.copy_from_slice(rhs.col_as_slice(j));
+                let tj = t.col_as_slice(j);
+                for (k, &t_kj) in tj.iter().enumerate().take(j) {
+                    for (ri, yk) in r.iter_mut().zip(y.col_as_slice(k)) {
+                        *ri -= yk * t_kj;
                     }
-                    for l in 0..i {
-                        r -= t[(l, i)].conj() * y[(l, j)];
-                    }
-                    let den = t[(i, i)].conj() + t[(j, j)];
-                    worst = worst.min(den.norm());
-                    y[(i, j)] = r / den;
                 }
+                let t_jj = t[(j, j)];
+                for i in 0..n {
+                    let ti = t.col_as_slice(i);
+                    let (done, rest) = r.split_at_mut(i);
+                    let mut acc = c64::new(0.0, 0.0);
+                    for (t_li, y_l) in ti.iter().zip(done.iter()) {
+                        acc += t_li.conj() * y_l;
+                    }
+                    let den = t[(i, i)].conj() + t_jj;
+                    track(den);
+                    if let Some(ri) = rest.first_mut() {
+                        *ri = (*ri - acc) / den;
+                    }
+                }
+                y.col_as_slice_mut(j).copy_from_slice(&r);
             }
         }
         Side::Direct => {
-            // (T + t̄_jj I) w_j = rhs_j − Σ_{k>j} t̄_jk w_k, backward substitution.
+            // (T + t̄_jj I) y_j = rhs_j − Σ_{k>j} y_k t̄_jk, by backward substitution, column
+            // by column of T.
             for j in (0..n).rev() {
-                for i in (0..n).rev() {
-                    let mut r = rhs[(i, j)];
-                    for k in j + 1..n {
-                        r -= y[(i, k)] * t[(j, k)].conj();
+                r.copy_from_slice(rhs.col_as_slice(j));
+                for k in j + 1..n {
+                    let t_jk = t[(j, k)].conj();
+                    for (ri, yk) in r.iter_mut().zip(y.col_as_slice(k)) {
+                        *ri -= yk * t_jk;
                     }
-                    for l in i + 1..n {
-                        r -= t[(i, l)] * y[(l, j)];
-                    }
-                    let den = t[(i, i)] + t[(j, j)].conj();
-                    worst = worst.min(den.norm());
-                    y[(i, j)] = r / den;
                 }
+                let t_jj = t[(j, j)].conj();
+                for i in (0..n).rev() {
+                    let ti = t.col_as_slice(i);
+                    let den = t[(i, i)] + t_jj;
+                    track(den);
+                    let (above, rest) = r.split_at_mut(i);
+                    let Some(ri) = rest.first_mut() else { continue };
+                    let yi = *ri / den;
+                    *ri = yi;
+                    for (rl, t_li) in above.iter_mut().zip(ti.iter()) {
+                        *rl -= t_li * yi;
+                    }
+                }
+                y.col_as_slice_mut(j).copy_from_slice(&r);
             }
         }
     }
+    let worst = worst_den.norm();
     if worst.is_nan() || worst <= tiny {
         return Err(DesignError::Singular {
             what,
             rcond: worst / scale,
         });
     }
-    let zc = u * &y * u.adjoint();
-    Ok(Mat::from_fn(n, n, |i, j| zc[(i, j)].re))
+    Ok(y)
 }
 
 #[cfg(test)]

@@ -7,7 +7,11 @@
 //! its stabilising solution X (the one for which `A − B R⁻¹ Bᵀ X` is stable), and the
 //! linear-quadratic regulator built on it.
 //!
-//! The solver is Laub's Schur method (IEEE TAC 24(6), 1979): the stable invariant subspace
+//! The solver first runs the structure-preserving doubling algorithm (Chu, Fan and Lin,
+//! Linear Algebra Appl. 396, 2005) on the scaled equation, n×n steps that converge
+//! quadratically, and keeps its X only if it passes the checks below (derivation and
+//! acceptance rules in `docs/derivations/riccati-doubling.md`); otherwise, and for every
+//! refusal, it is Laub's Schur method (IEEE TAC 24(6), 1979): the stable invariant subspace
 //! `[U1; U2]` of the Hamiltonian `H = [A −G; −Q −Aᵀ]`, `G = B R⁻¹ Bᵀ`, gives `X = U2 U1⁻¹`.
 //! Here the subspace comes from an ordered complex Schur form (`schur`), after an exact
 //! symplectic balancing and a norm scaling of the equation (`balance`), and the solution is
@@ -46,6 +50,7 @@
 
 mod balance;
 mod care;
+mod doubling;
 mod input;
 mod lqr;
 mod lyapunov;
@@ -55,7 +60,7 @@ mod schur;
 use crate::DesignError;
 use crate::controllability::RankOptions;
 
-pub use care::{CareSolution, solve_care};
+pub use care::{CareMethod, CareSolution, solve_care};
 pub use lqr::{Lqr, lqr};
 pub use lyapunov::solve_lyapunov;
 

@@ -10,7 +10,7 @@
 //!   `Ω(Z) = A_cᵀ Z + Z A_c`; `‖Ω⁻¹‖` (the inverse of `sep(A_cᵀ, −A_c)`) is estimated by power
 //!   iteration on `Ω⁻* Ω⁻¹`, which approaches it from below.
 
-use faer::{Mat, MatRef};
+use faer::{Mat, MatRef, c64};
 
 use super::lyapunov::{self, Side};
 use super::schur::{ComplexSchur, complex_schur};
@@ -55,18 +55,28 @@ pub(crate) fn closed_loop_schur(
     complex_schur(ac.as_ref())
 }
 
+/// The outcome of [`newton`].
+pub(crate) struct Refined {
+    pub(crate) x: Mat<f64>,
+    pub(crate) relative_residual: f64,
+    /// Steps kept.
+    pub(crate) kept: usize,
+    /// The Schur form of `A − G X` at the returned X, when the last step computed one.
+    pub(crate) schur: Option<ComplexSchur>,
+}
+
 /// Up to `steps` Newton steps from `x`, each kept only if it lowers the relative residual.
-/// Returns the refined X, its relative residual and the number of steps kept.
 pub(crate) fn newton(
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
     x: Mat<f64>,
     steps: usize,
-) -> Result<(Mat<f64>, f64, usize), DesignError> {
+) -> Result<Refined, DesignError> {
     let (mut res, mut relative) = residual(a, g, q, x.as_ref());
     let mut x = x;
     let mut kept = 0;
+    let mut current_schur = None;
     for _ in 0..steps {
         if relative == 0.0 {
             break;
@@ -76,12 +86,16 @@ pub(crate) fn newton(
         let delta = match lyapunov::solve(&schur, minus_res.as_ref(), Side::Transposed, "Ω") {
             Ok(d) => d,
             // A closed loop this close to the axis cannot be refined; keep what we have.
-            Err(DesignError::Singular { .. }) => break,
+            Err(DesignError::Singular { .. }) => {
+                current_schur = Some(schur);
+                break;
+            }
             Err(e) => return Err(e),
         };
         let candidate = symmetrise((&x + &delta).as_ref());
         let (cand_res, cand_rel) = residual(a, g, q, candidate.as_ref());
         if cand_rel.is_nan() || cand_rel >= relative {
+            current_schur = Some(schur);
             break;
         }
         x = candidate;
@@ -89,28 +103,38 @@ pub(crate) fn newton(
         relative = cand_rel;
         kept += 1;
     }
-    Ok((x, relative, kept))
+    Ok(Refined {
+        x,
+        relative_residual: relative,
+        kept,
+        schur: current_schur,
+    })
 }
 
 /// The estimate of `‖Ω⁻¹‖` (Frobenius-induced) and the condition number κ above.
+/// `schur` is the Schur form of `A − G X`.
 pub(crate) fn condition(
+    schur: &ComplexSchur,
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
     x: MatRef<'_, f64>,
 ) -> Result<(f64, f64), DesignError> {
     let n = a.nrows();
-    let schur = closed_loop_schur(a, g, x)?;
-    let mut z = Mat::<f64>::from_fn(n, n, |_, _| 1.0 / n as f64);
+    // The power iteration runs in the coordinates of the Schur form, where Ω and its adjoint
+    // are the triangular operators of `lyapunov::solve_triangular` and norms are unchanged.
+    let u = &schur.z;
+    let start = Mat::<c64>::from_fn(n, n, |_, _| c64::new(1.0 / n as f64, 0.0));
+    let mut z = u.adjoint() * &start * u;
     let mut norm_inv = 0.0_f64;
     for _ in 0..POWER_STEPS {
-        let y = match lyapunov::solve(&schur, z.as_ref(), Side::Transposed, "Ω") {
+        let y = match lyapunov::solve_triangular(schur, &z, Side::Transposed, "Ω") {
             Ok(y) => y,
             Err(DesignError::Singular { .. }) => return Ok((f64::INFINITY, f64::INFINITY)),
             Err(e) => return Err(e),
         };
         norm_inv = norm_inv.max(y.norm_l2());
-        let w = match lyapunov::solve(&schur, y.as_ref(), Side::Direct, "Ω*") {
+        let w = match lyapunov::solve_triangular(schur, &y, Side::Direct, "Ω*") {
             Ok(w) => w,
             Err(DesignError::Singular { .. }) => return Ok((f64::INFINITY, f64::INFINITY)),
             Err(e) => return Err(e),
@@ -128,4 +152,44 @@ pub(crate) fn condition(
         f64::INFINITY
     };
     Ok((norm_inv, kappa))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn inverse_separation_against_the_kronecker_matrix() {
+        // Ω(Z) = A_cᵀ Z + Z A_c is vec(Z) ↦ (I ⊗ A_cᵀ + A_cᵀ ⊗ I) vec(Z); ‖Ω⁻¹‖ (Frobenius
+        // induced) is the reciprocal of that n²×n² matrix's smallest singular value. The power
+        // iteration approaches it from below.
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for n in [1usize, 2, 4, 6] {
+            let a = Mat::<f64>::from_fn(n, n, |_, _| rng.random_range(-1.0..1.0));
+            let g = Mat::<f64>::identity(n, n);
+            let q = Mat::<f64>::identity(n, n);
+            // X = 2I: A_c = A − 2I.
+            let x = Mat::<f64>::from_fn(n, n, |i, j| if i == j { 2.0 } else { 0.0 });
+            let ac = &a - &g * &x;
+            let kron = Mat::<f64>::from_fn(n * n, n * n, |row, col| {
+                let (i, j) = (row % n, row / n);
+                let (k, l) = (col % n, col / n);
+                let left = if j == l { ac[(k, i)] } else { 0.0 };
+                let right = if i == k { ac[(l, j)] } else { 0.0 };
+                left + right
+            });
+            let sigma = kron.singular_values().unwrap();
+            let exact = 1.0 / sigma.iter().copied().fold(f64::INFINITY, f64::min);
+            let schur = closed_loop_schur(a.as_ref(), g.as_ref(), x.as_ref()).unwrap();
+            let (estimate, _) =
+                condition(&schur, a.as_ref(), g.as_ref(), q.as_ref(), x.as_ref()).unwrap();
+            assert!(
+                estimate <= exact * (1.0 + 1e-10),
+                "n = {n}: {estimate} > {exact}"
+            );
+            assert!(estimate >= 0.5 * exact, "n = {n}: {estimate} ≪ {exact}");
+        }
+    }
 }

@@ -186,3 +186,20 @@ fn unbalanced_badly_scaled_equation_breaks_the_split() {
         "{err}"
     );
 }
+
+#[test]
+fn doubling_is_the_fast_path_and_the_schur_method_the_fallback() {
+    use vs_design::riccati::CareMethod;
+    // Well-conditioned cases take the doubling path (their residuals are checked against
+    // scipy's above). The fallback is seen in `unbalanced_badly_scaled_equation_breaks_the_split`:
+    // only the Schur method reports a broken split.
+    for (name, method) in [
+        ("double_integrator", CareMethod::Doubling),
+        ("random_n50_m6", CareMethod::Doubling),
+        ("lightly_damped_oscillators", CareMethod::Doubling),
+    ] {
+        let case = CASES.iter().find(|c| c.name == name).unwrap();
+        let sol = solve(case).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(sol.method(), method, "{name}");
+    }
+}
