@@ -288,25 +288,13 @@ fn balanced_pair(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> (Mat<f64>, Mat<f64>,
     (ab, bb, scales)
 }
 
-/// The staircase decomposition of (A, B) into controllable and uncontrollable parts, taken on
-/// the pair balanced by powers of two.
-///
-/// The rank decisions are scale-aware: the pair is first balanced (`D⁻¹ A D`, `D⁻¹ B`, D a
-/// diagonal of powers of two, so no rounding), which undoes states in disparate units. With
-/// the default tolerance (no `relative_tolerance` given), a cut whose smallest kept staircase
-/// value is below √ε relative is then confirmed by the PBH test of the modes it calls
-/// controllable: a mode whose `σ_min [λI − A, B]` is at the rank tolerance is a hidden
-/// uncontrollable mode whose staircase value the Krylov basis amplified, and the cut is moved
-/// past that value. An explicit `relative_tolerance` is used as given, without the PBH step.
-///
-/// # Errors
-/// Dimension and finiteness errors on A and B; [`DesignError::InvalidOption`] for a bad
-/// tolerance; [`DesignError::Overflow`] when ‖[A B]‖ is not representable.
-pub fn kalman_decomposition(
+/// The staircase of the balanced pair with the rank decisions of [`kalman_decomposition`]
+/// (the PBH second look included), and the balancing scales and the cut used.
+fn decided_staircase(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
     options: &RankOptions,
-) -> Result<KalmanDecomposition, DesignError> {
+) -> Result<(Staircase, Vec<f64>, f64), DesignError> {
     let n = check_pair(a, b)?;
     let (ab, bb, scales) = balanced_pair(a, b);
     let tol = absolute_tolerance(ab.as_ref(), bb.as_ref(), options)?;
@@ -335,9 +323,65 @@ pub fn kalman_decomposition(
             stair = staircase(ab.as_ref(), bb.as_ref(), cut)?;
         }
     }
+    Ok((stair, scales, cut))
+}
+
+/// The uncontrollable modes of (A, B) as [`kalman_decomposition`] decides them, without the
+/// controllable modes' eigenvalues (the stabilisability test of the Riccati solver).
+pub(crate) fn uncontrollable_modes(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    options: &RankOptions,
+) -> Result<Vec<Complex64>, DesignError> {
+    let (stair, _, _) = decided_staircase(a, b, options)?;
+    let n = stair.a_tilde.nrows();
+    let n_c = stair.n_controllable;
+    if n_c == n {
+        return Ok(Vec::new());
+    }
+    eigenvalues(stair.a_tilde.as_ref().submatrix(n_c, n_c, n - n_c, n - n_c))
+}
+
+/// The staircase decomposition of (A, B) into controllable and uncontrollable parts, taken on
+/// the pair balanced by powers of two.
+///
+/// The rank decisions are scale-aware: the pair is first balanced (`D⁻¹ A D`, `D⁻¹ B`, D a
+/// diagonal of powers of two, so no rounding), which undoes states in disparate units. With
+/// the default tolerance (no `relative_tolerance` given), a cut whose smallest kept staircase
+/// value is below √ε relative is then confirmed by the PBH test of the modes it calls
+/// controllable: a mode whose `σ_min [λI − A, B]` is at the rank tolerance is a hidden
+/// uncontrollable mode whose staircase value the Krylov basis amplified, and the cut is moved
+/// past that value. An explicit `relative_tolerance` is used as given, without the PBH step.
+///
+/// # Errors
+/// Dimension and finiteness errors on A and B; [`DesignError::InvalidOption`] for a bad
+/// tolerance; [`DesignError::Overflow`] when ‖[A B]‖ is not representable.
+pub fn kalman_decomposition(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    options: &RankOptions,
+) -> Result<KalmanDecomposition, DesignError> {
+    kalman_decomposition_with(a, b, options, true)
+}
+
+/// [`kalman_decomposition`], with the eigenvalues of A_c computed only when
+/// `controllable_modes` is set; otherwise [`KalmanDecomposition::controllable_modes`] is
+/// empty (for callers that never read it, such as pole placement, which moves them).
+pub(crate) fn kalman_decomposition_with(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    options: &RankOptions,
+    controllable_modes: bool,
+) -> Result<KalmanDecomposition, DesignError> {
+    let n = check_pair(a, b)?;
+    let (stair, scales, cut) = decided_staircase(a, b, options)?;
     let n_c = stair.n_controllable;
     let at = stair.a_tilde;
-    let controllable_modes = eigenvalues(at.as_ref().submatrix(0, 0, n_c, n_c))?;
+    let controllable_modes = if controllable_modes {
+        eigenvalues(at.as_ref().submatrix(0, 0, n_c, n_c))?
+    } else {
+        Vec::new()
+    };
     let uncontrollable_modes = eigenvalues(at.as_ref().submatrix(n_c, n_c, n - n_c, n - n_c))?;
     // T = D Q and T⁻¹ = Qᵀ D⁻¹, both exact scalings of the orthogonal Q.
     let q = stair.q;

@@ -43,7 +43,7 @@ use faer::{Mat, MatRef};
 use num_complex::Complex64;
 
 use crate::DesignError;
-use crate::controllability::{RankOptions, kalman_decomposition};
+use crate::controllability::{RankOptions, kalman_decomposition_with};
 use crate::dense::{check_finite, check_shape, check_square};
 
 pub use observer::{ObserverPlacement, place_observer};
@@ -340,7 +340,8 @@ fn place_with(
     check_finite("B", b)?;
     poles::check_request(poles)?;
 
-    let kalman = kalman_decomposition(a, b, &options.rank)?;
+    // The controllable modes are moved, so their eigenvalues are not computed.
+    let kalman = kalman_decomposition_with(a, b, &options.rank, false)?;
     let n_c = kalman.n_controllable();
     let mut modes = kalman.uncontrollable_modes().to_vec();
     crate::dense::sort_eigenvalues(&mut modes);

@@ -79,7 +79,7 @@ struct Eigenvector {
     basis: Basis,
 }
 
-/// Scratch space of the inverse updates, allocated once.
+/// Scratch space of the column and inverse updates, allocated once.
 struct Workspace {
     /// `X_r⁻¹ Δ` (n × 1 or n × 2).
     z: Mat<f64>,
@@ -87,6 +87,46 @@ struct Workspace {
     delta: Mat<f64>,
     /// `C⁻¹ (rows c.. of X_r⁻¹)` with the capacitance C of the update.
     rows: Mat<f64>,
+    /// Vectors of [`closest_unit_vector`] and [`normal_of_others`].
+    vectors: VectorWorkspace,
+}
+
+/// The vectors of one column update: the normal y, the new eigenvector, and the
+/// intermediate products with the basis S (at most n entries each).
+struct VectorWorkspace {
+    normal: Col<Complex64>,
+    candidate: Col<Complex64>,
+    /// `Sᴴ y` for a complex basis.
+    coefficients: Col<Complex64>,
+    /// Re y and Im y, `Sᵀ Re y` and `Sᵀ Im y`, their combination v and `S v`, for a real
+    /// basis.
+    y_re: Col<f64>,
+    y_im: Col<f64>,
+    w_re: Col<f64>,
+    w_im: Col<f64>,
+    v: Col<f64>,
+    xr: Col<f64>,
+}
+
+impl Workspace {
+    fn new(n: usize) -> Self {
+        Self {
+            z: Mat::zeros(n, 2),
+            delta: Mat::zeros(n, 2),
+            rows: Mat::zeros(2, n),
+            vectors: VectorWorkspace {
+                normal: Col::zeros(n),
+                candidate: Col::zeros(n),
+                coefficients: Col::zeros(n),
+                y_re: Col::zeros(n),
+                y_im: Col::zeros(n),
+                w_re: Col::zeros(n),
+                w_im: Col::zeros(n),
+                v: Col::zeros(n),
+                xr: Col::zeros(n),
+            },
+        }
+    }
 }
 
 /// Kautsky–Nichols–Van Dooren method 0 for (A, B), B of full column rank.
@@ -118,11 +158,7 @@ pub(super) fn knv0(
     let mut converged = true;
     if n > 1 {
         converged = false;
-        let mut work = Workspace {
-            z: Mat::zeros(n, 2),
-            delta: Mat::zeros(n, 2),
-            rows: Mat::zeros(2, n),
-        };
+        let mut work = Workspace::new(n);
         for sweep in 1..=max_sweeps {
             let start_log_det = log_det;
             for v in &vectors {
@@ -375,50 +411,112 @@ fn complex_condition(m: MatRef<'_, Complex64>) -> Result<f64, DesignError> {
     Ok(if min > 0.0 { max / min } else { f64::INFINITY })
 }
 
-/// The unit normal of the span of every column of X but the first column of `v`: the
-/// conjugate of row c of `X⁻¹`, which is orthogonal to all of them. Falls back to a QR of the
-/// other columns when `X_r⁻¹` is not available (X singular).
+/// The unit normal of the span of every column of X but the first column of `v`, into `out`:
+/// the conjugate of row c of `X⁻¹`, which is orthogonal to all of them. Falls back to a QR of
+/// the other columns when `X_r⁻¹` is not available (X singular).
 fn normal_of_others(
     x: MatRef<'_, f64>,
     x_inv: Option<&Mat<f64>>,
     v: &Eigenvector,
     vectors: &[Eigenvector],
-) -> Col<Complex64> {
+    out: &mut Col<Complex64>,
+) {
     let n = x.nrows();
     let c = v.column;
     if let Some(inv) = x_inv {
-        let y = match v.slot {
-            Slot::Real(_) => Col::<Complex64>::from_fn(n, |i| Complex64::new(inv[(c, i)], 0.0)),
-            Slot::Pair(_) => Col::<Complex64>::from_fn(n, |i| {
-                Complex64::new(0.5 * inv[(c, i)], 0.5 * inv[(c + 1, i)])
-            }),
-        };
-        let norm = y.norm_l2();
+        match v.slot {
+            Slot::Real(_) => {
+                for i in 0..n {
+                    out[i] = Complex64::new(inv[(c, i)], 0.0);
+                }
+            }
+            Slot::Pair(_) => {
+                for i in 0..n {
+                    out[i] = Complex64::new(0.5 * inv[(c, i)], 0.5 * inv[(c + 1, i)]);
+                }
+            }
+        }
+        let norm = out.norm_l2();
         if norm.is_finite() && norm > 0.0 {
-            return Col::from_fn(n, |i| y[i] / norm);
+            for i in 0..n {
+                out[i] /= norm;
+            }
+            return;
         }
     }
     let full = complex_form(x, vectors);
     let others =
         Mat::<Complex64>::from_fn(n, n - 1, |i, j| full[(i, if j < c { j } else { j + 1 })]);
     let q = others.qr().compute_Q();
-    q.col(n - 1).to_owned()
+    out.copy_from(q.col(n - 1));
 }
 
-/// The unit vector of the admissible subspace closest to the normal y: `S Sᴴ y` normalised
-/// for a pair; for a real pole the real direction of `span(S Re w, S Im w)`, `w = Sᵀ y`, with
-/// the largest `|wᴴ v|` (just `S w` when y is real). `None` when y is orthogonal to S.
-fn closest_unit_vector(basis: &Basis, y: &Col<Complex64>) -> Option<Col<Complex64>> {
-    let candidate: Col<Complex64> = match basis {
-        Basis::Complex(s) => s * (s.adjoint() * y),
+/// The unit vector of the admissible subspace closest to the normal y, into
+/// `work.candidate`: `S Sᴴ y` normalised for a pair; for a real pole the real direction of
+/// `span(S Re w, S Im w)`, `w = Sᵀ y`, with the largest `|wᴴ v|` (just `S w` when y is real).
+/// `false` when y is orthogonal to S.
+fn closest_unit_vector(basis: &Basis, work: &mut VectorWorkspace) -> bool {
+    let par = faer::get_global_parallelism();
+    let n = work.normal.nrows();
+    let VectorWorkspace {
+        normal: y,
+        candidate,
+        coefficients,
+        y_re,
+        y_im,
+        w_re,
+        w_im,
+        v,
+        xr,
+    } = work;
+    match basis {
+        Basis::Complex(s) => {
+            let d = s.ncols();
+            let mut w = coefficients.as_mut().subrows_mut(0, d);
+            matmul(
+                w.as_mut().as_mat_mut(),
+                Accum::Replace,
+                s.adjoint(),
+                y.as_mat(),
+                Complex64::new(1.0, 0.0),
+                par,
+            );
+            matmul(
+                candidate.as_mat_mut(),
+                Accum::Replace,
+                s.as_ref(),
+                w.as_ref().as_mat(),
+                Complex64::new(1.0, 0.0),
+                par,
+            );
+        }
         Basis::Real(s) => {
-            let y_re = Col::<f64>::from_fn(y.nrows(), |i| y[i].re);
-            let y_im = Col::<f64>::from_fn(y.nrows(), |i| y[i].im);
-            let w_re = s.transpose() * &y_re;
-            let w_im = s.transpose() * &y_im;
+            let d = s.ncols();
+            for i in 0..n {
+                y_re[i] = y[i].re;
+                y_im[i] = y[i].im;
+            }
+            let mut w_re = w_re.as_mut().subrows_mut(0, d);
+            let mut w_im = w_im.as_mut().subrows_mut(0, d);
+            matmul(
+                w_re.as_mut().as_mat_mut(),
+                Accum::Replace,
+                s.transpose(),
+                y_re.as_mat(),
+                1.0,
+                par,
+            );
+            matmul(
+                w_im.as_mut().as_mat_mut(),
+                Accum::Replace,
+                s.transpose(),
+                y_im.as_mat(),
+                1.0,
+                par,
+            );
             let p = w_re.squared_norm_l2();
             let s22 = w_im.squared_norm_l2();
-            let q12: f64 = (0..w_re.nrows()).map(|i| w_re[i] * w_im[i]).sum();
+            let q12: f64 = (0..d).map(|i| w_re[i] * w_im[i]).sum();
             // Top eigenvector (α, β) of [[p, q], [q, s]]: the real direction of
             // span(Re w, Im w) with the largest |wᴴ v|.
             let top = 0.5 * (p + s22) + (0.25 * (p - s22).powi(2) + q12 * q12).sqrt();
@@ -429,16 +527,31 @@ fn closest_unit_vector(basis: &Basis, y: &Col<Complex64>) -> Option<Col<Complex6
             } else {
                 (q12, top - p)
             };
-            let v = Col::<f64>::from_fn(w_re.nrows(), |i| alpha * w_re[i] + beta * w_im[i]);
-            let xr = s * &v;
-            Col::from_fn(xr.nrows(), |i| Complex64::new(xr[i], 0.0))
+            let mut v = v.as_mut().subrows_mut(0, d);
+            for i in 0..d {
+                v[i] = alpha * w_re[i] + beta * w_im[i];
+            }
+            matmul(
+                xr.as_mat_mut(),
+                Accum::Replace,
+                s.as_ref(),
+                v.as_ref().as_mat(),
+                1.0,
+                par,
+            );
+            for i in 0..n {
+                candidate[i] = Complex64::new(xr[i], 0.0);
+            }
         }
-    };
+    }
     let norm = candidate.norm_l2();
     if norm.is_nan() || norm <= 1e-12 {
-        return None;
+        return false;
     }
-    Some(Col::from_fn(candidate.nrows(), |i| candidate[i] / norm))
+    for i in 0..n {
+        candidate[i] /= norm;
+    }
+    true
 }
 
 /// One KNV step on the eigenvector `v` (both real columns of X_r for a pair), with the
@@ -454,10 +567,17 @@ fn update_column(
     let n = x.nrows();
     let c = v.column;
     let width = v.slot.size();
-    let y = normal_of_others(x.as_ref(), x_inv.as_ref(), v, vectors);
-    let Some(new) = closest_unit_vector(&v.basis, &y) else {
+    normal_of_others(
+        x.as_ref(),
+        x_inv.as_ref(),
+        v,
+        vectors,
+        &mut work.vectors.normal,
+    );
+    if !closest_unit_vector(&v.basis, &mut work.vectors) {
         return;
-    };
+    }
+    let new = &work.vectors.candidate;
     for i in 0..n {
         work.delta[(i, 0)] = new[i].re - x[(i, c)];
         x[(i, c)] = new[i].re;
@@ -575,11 +695,7 @@ mod tests {
     fn woodbury_updates_match_a_fresh_inverse_and_determinant() {
         let mut x = test_matrix(0);
         let (mut inv, mut log_det) = factor(x.as_ref());
-        let mut work = Workspace {
-            z: Mat::zeros(6, 2),
-            delta: Mat::zeros(6, 2),
-            rows: Mat::zeros(2, 6),
-        };
+        let mut work = Workspace::new(6);
         // A rank-two change of columns 1, 2, then a rank-one change of column 4.
         let new = test_matrix(3);
         for (c, width) in [(1, 2), (4, 1)] {
