@@ -5,14 +5,15 @@ use vs_benches::campaign::{
     RUN_HORIZON, run_campaign, run_lane_campaign_worst, run_lane_states, seeded_loop,
 };
 use vs_benches::loops::paper_a_zoh_loop;
+use vs_sim::monte_carlo::lanes::LANES;
 
 #[test]
 fn lane_runs_of_the_paper_a_campaign_are_the_scalar_runs_to_the_bit() {
     let base = paper_a_zoh_loop().unwrap();
-    // 4 × 12 + 2 runs: twelve groups in lanes and a scalar tail.
-    let runs = 50;
+    // Six groups in lanes and a scalar tail of two runs.
+    let runs = 6 * LANES as u64 + 2;
     let campaign = run_lane_states(&base, runs, 7, 2).unwrap();
-    assert_eq!(campaign.lane_runs(), 48);
+    assert_eq!(campaign.lane_runs(), 6 * LANES);
     for (i, outcome) in campaign.outcomes().iter().enumerate() {
         let lanes = outcome.as_ref().unwrap();
         let scalar = seeded_loop(&base, 7 + i as u64)

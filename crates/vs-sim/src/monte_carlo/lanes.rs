@@ -1,6 +1,6 @@
 //! Lane-parallel campaigns: the runs of a campaign are independent, so [`LANES`] of them
-//! advance together, each closed-loop operation acting on one SIMD register that holds the
-//! value of every lane. One run alone is bound by the latency of its step's chain of
+//! advance together, each closed-loop operation acting on SIMD registers that hold the value
+//! of every lane. One run alone is bound by the latency of its step's chain of
 //! dependent operations; [`LANES`] runs share that chain.
 //!
 //! [`run_lane_campaign`] takes the same sampler and the same loop as a scalar campaign
@@ -40,8 +40,11 @@ use crate::closed_loop::{ClosedLoop, LoopState, grid_steps};
 use crate::elements::Passthrough;
 use crate::propagator::{ExactZoh, LanePropagator, Propagator, ZohLanes};
 
-/// Runs advanced together: four `f64` lanes fill one AVX2 register (two SSE2 registers).
-pub const LANES: usize = 4;
+/// Runs advanced together: eight `f64` lanes, two AVX2 registers (four SSE2 registers) per
+/// value, so that two independent chains of dependent operations are in flight at once.
+/// Against four lanes (one register), the paper-A campaign takes about 20 % less CPU time per
+/// run (`docs/performance.md`, "Eight lanes").
+pub const LANES: usize = 8;
 
 /// The loop a lane-parallel campaign runs: an exactly discretised plant whose output is its
 /// state, a reference model, pass-through actuator and sensor, and a controller.

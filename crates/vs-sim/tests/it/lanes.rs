@@ -208,20 +208,22 @@ fn two_input_lanes_give_the_scalar_loop_to_the_bit() {
 
 #[test]
 fn diverging_runs_and_groups_that_cannot_share_lanes_fall_back_to_the_scalar_loop() {
-    // Run 5 starts at 1e308: its state overflows and the run fails with the scalar loop's
-    // error. Runs 8…11 have controller periods that differ within their group, and run 13
-    // another switching function than the rest of its group: those groups run scalar.
+    // Run 1 (in group 0) starts at 1e308: its state overflows and the run fails with the
+    // scalar loop's error. The runs of group 2 have controller periods that differ within
+    // the group, and the second run of group 3 another switching function than the rest of
+    // its group: those groups run scalar.
+    let diverging = 1;
     let build = |run: usize, p: &Draw| {
         let mut p = *p;
-        if run == 5 {
+        if run == diverging {
             p.initial = [1e308, 1e308, -1e308, 0.0];
         }
-        let period = if (8..12).contains(&run) {
+        let period = if (2 * LANES..3 * LANES).contains(&run) {
             1e-3 * (1 + run % 2) as f64
         } else {
             2e-3
         };
-        let switching = if run == 13 {
+        let switching = if run == 3 * LANES + 1 {
             SwitchingFunction::boundary_layer(0.1).unwrap()
         } else {
             SwitchingFunction::Sign
@@ -242,11 +244,11 @@ fn diverging_runs_and_groups_that_cannot_share_lanes_fall_back_to_the_scalar_loo
     assert_identical(&lanes, &scalar);
     assert_eq!(lanes.failure_count(), 1);
     assert!(matches!(
-        lanes.outcomes()[5],
+        lanes.outcomes()[diverging],
         Err(SimError::NonFiniteState { .. })
     ));
-    // Group 0 in lanes but run 5, groups 2 and 3 scalar, group 1 in lanes.
-    assert_eq!(lanes.lane_runs(), 3 + LANES);
+    // Group 0 in lanes but the diverging run, groups 2 and 3 scalar, group 1 in lanes.
+    assert_eq!(lanes.lane_runs(), (LANES - 1) + LANES);
 }
 
 #[test]
