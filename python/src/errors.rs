@@ -6,6 +6,7 @@
 
 use pyo3::prelude::*;
 use vs_cli::CliError;
+use vs_cli::error::LibraryError;
 use vs_control::ControlError;
 use vs_design::DesignError;
 use vs_plant::PlantError;
@@ -126,7 +127,33 @@ pub(crate) fn sim(e: SimError) -> PyErr {
     }
 }
 
-/// A [`CliError`] as `vs.DescriptionError`.
+/// A [`CliError`] as `vs.DescriptionError`; a value of a description that the library refused
+/// (or a computation on it that failed) raises the library's class instead (`vs.ControlError`
+/// for a controller the control layer refuses, …), with the description's message, which
+/// names the key, and the library's variant as `kind`.
 pub(crate) fn cli(e: CliError) -> PyErr {
-    raise::<classes::DescriptionError>(e.to_string(), &format!("{e:?}"))
+    let message = e.to_string();
+    match e {
+        CliError::Invalid {
+            source: Some(library),
+            ..
+        }
+        | CliError::Computation {
+            source: Some(library),
+            ..
+        } => match (*library).innermost() {
+            LibraryError::Design(inner) => {
+                raise::<classes::DesignError>(message, &format!("{inner:?}"))
+            }
+            LibraryError::Plant(inner) => {
+                raise::<classes::PlantError>(message, &format!("{inner:?}"))
+            }
+            LibraryError::Control(inner) => {
+                raise::<classes::ControlError>(message, &format!("{inner:?}"))
+            }
+            LibraryError::Sim(inner) => raise::<classes::SimError>(message, &format!("{inner:?}")),
+            other => raise::<classes::DescriptionError>(message, &format!("{other:?}")),
+        },
+        other => raise::<classes::DescriptionError>(message, &format!("{other:?}")),
+    }
 }

@@ -87,3 +87,15 @@ def test_unknown_trace_column():
         run.column("nope")
     assert info.value.kind == "UnknownColumn"
     assert str(info.value).startswith('no trace column named "nope"')
+
+
+def test_library_refusals_inside_a_description_raise_the_layer_class():
+    # A reaching rate the control layer refuses: vs.ControlError (not DescriptionError), with
+    # the description's message naming the key and the library's variant as kind.
+    loop = copy.deepcopy(LOOP)
+    loop["law"]["reaching"]["rate"] = -1.0
+    with pytest.raises(vs.ControlError) as info:
+        vs.simulate(loop)
+    assert info.value.kind == "InvalidParameter"
+    assert "key `law" in str(info.value)
+    assert not isinstance(info.value, vs.DescriptionError)

@@ -5,7 +5,9 @@ Every refusal of the toolkit raises a subclass of :class:`vs.VsError` named afte
 error type it comes from (:class:`vs.DesignError`, :class:`vs.PlantError`,
 :class:`vs.ControlError`, :class:`vs.SimError`; :class:`vs.DescriptionError` for loop and
 campaign documents), with the same message; its ``kind``
-attribute names the variant (``"Uncontrollable"``, ``"InvalidParameter"``, ...).
+attribute names the variant (``"Uncontrollable"``, ``"InvalidParameter"``, ...). A value of a
+document that a library layer refuses raises that layer's class (a law the control layer
+refuses: :class:`vs.ControlError`), with the document's message naming the key.
 """
 
 import json as _json
@@ -33,7 +35,8 @@ def simulate(loop):
     command's loop file (`plant`, `surface`, `law`, `actuator`, `disturbances`,
     `initial_state`, `horizon`, `step`, `decimation`, `metrics`); matrices as nested lists
     or NumPy arrays. Returns a :class:`vs.Simulation` with the run's metrics and trace.
-    A document the description refuses raises :class:`vs.DescriptionError` naming the key.
+    A document the description refuses raises :class:`vs.DescriptionError` naming the key; a
+    value a library layer refuses, that layer's class (:class:`vs.ControlError`, ...).
     """
     return _vs._simulate_json(_document(loop))
 

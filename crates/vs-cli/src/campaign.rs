@@ -348,6 +348,7 @@ pub fn summarize(records: &[RunRecord]) -> Result<CampaignSummary, CliError> {
             Summary::from_values(&values, failed).map_err(|e| CliError::Computation {
                 what: "the summary",
                 message: e.to_string(),
+                source: Some(Box::new(e.into())),
             })?;
         // Failed runs have no value: they are counted in `failed`, not in `missing`.
         summary.missing = summary.missing.saturating_sub(failed);

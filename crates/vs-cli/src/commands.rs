@@ -91,15 +91,18 @@ pub fn placement_method(name: &str) -> Result<PlacementMethod, CliError> {
     }
 }
 
-/// `vs place`: the gain of `u = −K x` placing `poles`.
+/// `vs place`: the gain of `u = −K x` placing `poles`; with `save`, the placement is also
+/// written there as JSON (the library's serde form, loaded back with its checks).
 ///
 /// # Errors
 /// Input errors (exit 2) for the plant file and a pole request the library refuses as
-/// malformed; [`CliError::Computation`] when the placement fails.
+/// malformed; [`CliError::Computation`] when the placement fails; [`CliError::Io`] when
+/// `save` cannot be written.
 pub fn place(
     plant: &Path,
     poles: &[Complex64],
     method: PlacementMethod,
+    save: Option<&Path>,
 ) -> Result<Report, CliError> {
     let sys = read_plant(plant)?;
     let options = PlacementOptions {
@@ -118,6 +121,9 @@ pub fn place(
         "accuracy": placement.accuracy(),
         "uncontrollable_modes": poles_json(placement.uncontrollable_modes()),
     });
+    if let Some(file) = save {
+        save_design(file, &placement)?;
+    }
     let mut table = String::new();
     matrix_table(&mut table, "gain K of u = −K x", placement.gain());
     poles_table(&mut table, "achieved poles", placement.achieved());
@@ -131,17 +137,22 @@ pub fn place(
     Ok(Report { table, json })
 }
 
-/// `vs surface`: the switching matrix designed on a plant.
+/// `vs surface`: the switching matrix designed on a plant; with `save`, it is also written
+/// there as JSON (the library's serde form, with its plant).
 ///
 /// # Errors
-/// As [`SurfaceDescription::build`].
+/// As [`SurfaceDescription::build`]; [`CliError::Io`] when `save` cannot be written.
 pub fn surface(
     plant: &Path,
     surface: &SurfaceDescription,
     at: &Location,
+    save: Option<&Path>,
 ) -> Result<Report, CliError> {
     let sys = read_plant(plant)?;
     let designed = surface.build(at, &sys)?;
+    if let Some(file) = save {
+        save_design(file, &designed)?;
+    }
     let json = json!({
         "method": surface.method(),
         "c": matrix_json(designed.c()),
@@ -158,6 +169,13 @@ pub fn surface(
     );
     matrix_table(&mut table, "C B", designed.cb());
     Ok(Report { table, json })
+}
+
+/// Writes a design in the library's serde form (pretty JSON), atomically.
+fn save_design(file: &Path, design: &impl serde::Serialize) -> Result<(), CliError> {
+    let mut text = serde_json::to_string_pretty(design).map_err(|e| CliError::write(file, e))?;
+    text.push('\n');
+    crate::atomic::write_atomic(file, text.as_bytes())
 }
 
 /// Relative residual above which a disturbance direction counts as unmatched (as the

@@ -100,6 +100,9 @@ pub enum CliError {
         value: String,
         /// What is wrong with it.
         message: String,
+        /// The library's error when the library refused the value (its message is
+        /// `message`); `None` for the command's own checks.
+        source: Option<Box<LibraryError>>,
     },
     /// A valid request this build of the command cannot serve (a design method the library
     /// does not have, a loop size the simulator was not compiled for).
@@ -142,7 +145,45 @@ pub enum CliError {
         what: &'static str,
         /// The library's message.
         message: String,
+        /// The library's error (its message is `message`).
+        source: Option<Box<LibraryError>>,
     },
+}
+
+/// A library error kept inside a [`CliError`], so that callers (the Python package) can tell
+/// which layer refused and which refusal it was.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LibraryError {
+    /// vs-design's error.
+    #[error(transparent)]
+    Design(#[from] DesignError),
+    /// vs-plant's error.
+    #[error(transparent)]
+    Plant(#[from] PlantError),
+    /// vs-control's error.
+    #[error(transparent)]
+    Control(#[from] ControlError),
+    /// vs-sim's error.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+}
+
+impl LibraryError {
+    /// The innermost library error: a lower layer's error carried by a higher one
+    /// (`SimError::Control(ControlError::Design(…))` is a design error).
+    #[must_use]
+    pub fn innermost(self) -> Self {
+        match self {
+            LibraryError::Plant(PlantError::Design(e))
+            | LibraryError::Control(ControlError::Design(e))
+            | LibraryError::Sim(SimError::Design(e)) => LibraryError::Design(e),
+            LibraryError::Control(ControlError::Plant(e))
+            | LibraryError::Sim(SimError::Plant(e)) => LibraryError::Plant(e).innermost(),
+            LibraryError::Sim(SimError::Control(e)) => LibraryError::Control(e).innermost(),
+            other => other,
+        }
+    }
 }
 
 impl CliError {
@@ -166,6 +207,7 @@ impl CliError {
             at: at.clone(),
             value: value.to_string(),
             message: message.into(),
+            source: None,
         }
     }
 
@@ -298,12 +340,19 @@ macro_rules! at_location {
                 what: &'static str,
             ) -> Result<T, CliError> {
                 self.map_err(|e| {
+                    let message = e.to_string();
                     if $is_input(&e) {
-                        CliError::invalid(at, value, e.to_string())
+                        CliError::Invalid {
+                            at: at.clone(),
+                            value: value.to_string(),
+                            message,
+                            source: Some(Box::new(e.into())),
+                        }
                     } else {
                         CliError::Computation {
                             what,
-                            message: e.to_string(),
+                            message,
+                            source: Some(Box::new(e.into())),
                         }
                     }
                 })

@@ -82,6 +82,10 @@ struct PlaceArgs {
     /// auto, robust, ackermann or hessenberg.
     #[arg(long, default_value = "auto")]
     method: String,
+    /// Also save the placement to this JSON file: the pair, the gain, the requested poles and
+    /// the tolerance, which the library loads back and checks again (feature `serde`).
+    #[arg(long)]
+    save: Option<PathBuf>,
     #[command(flatten)]
     output: Output,
 }
@@ -103,6 +107,10 @@ struct SurfaceArgs {
     /// A surface file (`method = …` and its parameters) instead of the flags.
     #[arg(long, conflicts_with_all = ["method", "poles", "weights"])]
     surface: Option<PathBuf>,
+    /// Also save the switching matrix (with its plant) to this JSON file, loadable by the
+    /// library (feature `serde`), which checks it again.
+    #[arg(long)]
+    save: Option<PathBuf>,
     #[command(flatten)]
     output: Output,
 }
@@ -252,14 +260,14 @@ fn run(command: Command) -> Result<(Report, bool), CliError> {
             let poles = parse_pole_list("--poles", &args.poles)?;
             let method = commands::placement_method(&args.method)?;
             Ok((
-                commands::place(&args.plant, &poles, method)?,
+                commands::place(&args.plant, &poles, method, args.save.as_deref())?,
                 args.output.json,
             ))
         }
         Command::Surface(args) => {
             let (description, at) = surface_description(&args)?;
             Ok((
-                commands::surface(&args.plant, &description, &at)?,
+                commands::surface(&args.plant, &description, &at, args.save.as_deref())?,
                 args.output.json,
             ))
         }

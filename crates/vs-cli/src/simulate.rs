@@ -273,6 +273,7 @@ pub fn run_with_metrics(lp: &Loop, at: &Location) -> Result<(Trace, LoopMetrics)
     let m = metrics(lp, &trace).map_err(|e| CliError::Computation {
         what: "the metrics",
         message: e.to_string(),
+        source: Some(Box::new(e.into())),
     })?;
     Ok((trace, m))
 }

@@ -318,3 +318,52 @@ fn place_on_fifty_states_and_four_inputs() {
     assert_eq!(json["achieved_poles"].as_array().unwrap().len(), 50);
     assert!(json["accuracy"].as_f64().unwrap() < 1e-6);
 }
+
+/// `--save` writes the library's serde form: the placement loads back (its check rerun) with
+/// the gain printed, bit for bit, and a gain edited in the file is refused on load; the saved
+/// switching matrix loads back with the printed C.
+#[test]
+fn saved_designs_load_back_in_the_library() {
+    let dir = scratch("save");
+    let file = dir.join("placement.json");
+    let json = json_of(&vs(&[
+        "place",
+        "--plant",
+        &example("plant.toml"),
+        "--poles",
+        "-1,-1+2j,-1-2j",
+        "--save",
+        file.to_str().unwrap(),
+        "--json",
+    ]));
+    let text = std::fs::read_to_string(&file).unwrap();
+    let loaded: vs_design::placement::Placement = serde_json::from_str(&text).unwrap();
+    let printed = rows(&json["gain"]);
+    for (j, k) in printed[0].iter().enumerate() {
+        assert_eq!(loaded.gain()[(0, j)].to_bits(), k.to_bits());
+    }
+    // K = [6, 5, 2] places −1, −1 ± 2j; a gain of 7 for the first state does not.
+    let mut record: serde_json::Value = serde_json::from_str(&text).unwrap();
+    record["gain"][0][0] = serde_json::json!(7.0);
+    let error = serde_json::from_value::<vs_design::placement::Placement>(record).unwrap_err();
+    assert!(error.to_string().contains("gain"), "{error}");
+
+    let file = dir.join("surface.json");
+    let json = json_of(&vs(&[
+        "surface",
+        "--plant",
+        &example("plant.toml"),
+        "--method",
+        "poles",
+        "--poles",
+        "-2,-3",
+        "--save",
+        file.to_str().unwrap(),
+        "--json",
+    ]));
+    let text = std::fs::read_to_string(&file).unwrap();
+    let loaded: vs_control::sliding_mode::SwitchingMatrix = serde_json::from_str(&text).unwrap();
+    for (j, c) in rows(&json["c"])[0].iter().enumerate() {
+        assert_eq!(loaded.c()[(0, j)].to_bits(), c.to_bits());
+    }
+}
