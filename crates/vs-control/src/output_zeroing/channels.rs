@@ -20,11 +20,33 @@ fn in_channel(role: &'static str, channel: usize, source: PlantError) -> Control
 }
 
 /// A sensor channel: `ŷ = f̂_y⁻¹(y_m)` (mid-curve of the nominal loop) and a bound
-/// `|y − ŷ| ≤ δ̄_y(y_m)` valid for every parameter set of the box and every state of the loop.
+/// `|y − ŷ| ≤ δ̄_y(y_m)` valid for every parameter set of the box and every state of the loop;
+/// or an ideal sensor, `y_m = y`, with `ŷ = y_m` and `δ̄_y = 0`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SensorChannel {
-    inverse: SensorInverse,
-    envelope: HysteresisEnvelope,
+    kind: SensorKind,
+}
+
+// The hysteresis variant is the common one and the channel stays `Copy`: no box.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum SensorKind {
+    Uncertain {
+        inverse: SensorInverse,
+        envelope: HysteresisEnvelope,
+    },
+    Ideal,
+}
+
+/// What a design knows of one sensor channel.
+// The uncertain variant is the common one and models stay `Copy`: no box.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SensorModel {
+    /// Uncertain hysteresis in the parameter box ([`SensorChannel::new`]).
+    Uncertain(ParameterBox),
+    /// An ideal sensor, `y_m = y` ([`SensorChannel::ideal`]): `δ_y ≡ 0`.
+    Ideal,
 }
 
 impl SensorChannel {
@@ -50,23 +72,53 @@ impl SensorChannel {
             }
         }
         Ok(Self {
-            inverse: SensorInverse::new(parameters.nominal())
-                .map_err(|source| in_channel("sensor", channel, source))?,
-            envelope: parameters.envelope(),
+            kind: SensorKind::Uncertain {
+                inverse: SensorInverse::new(parameters.nominal())
+                    .map_err(|source| in_channel("sensor", channel, source))?,
+                envelope: parameters.envelope(),
+            },
         })
     }
 
+    /// An ideal sensor channel, `y_m = y`.
+    pub fn ideal() -> Self {
+        Self {
+            kind: SensorKind::Ideal,
+        }
+    }
+
+    /// The channel of a [`SensorModel`].
+    ///
+    /// # Errors
+    /// As [`SensorChannel::new`] for an uncertain model.
+    pub fn from_model(model: SensorModel, channel: usize) -> Result<Self, ControlError> {
+        match model {
+            SensorModel::Uncertain(parameters) => Self::new(parameters, channel),
+            SensorModel::Ideal => Ok(Self::ideal()),
+        }
+    }
+
+    /// Whether the channel is an ideal sensor.
+    pub fn is_ideal(&self) -> bool {
+        self.kind == SensorKind::Ideal
+    }
+
     /// `(ŷ, δ̄_y(y_m))`. The bound is the larger distance from ŷ to the ends of the slice of
-    /// outputs consistent with `y_m` over the box; if the slice has no finite ends (a
-    /// non-finite reading) the bound is infinite.
+    /// outputs consistent with `y_m` over the box (zero for an ideal sensor); if the slice
+    /// has no finite ends (a non-finite reading) the bound is infinite.
     #[inline]
     pub fn estimate(&self, y_m: f64) -> (f64, f64) {
-        let estimate = self.inverse.estimate(y_m).estimate;
-        let bound = match self.envelope.inputs_consistent_with(y_m) {
-            Some((lo, hi)) => (estimate - lo).max(hi - estimate).max(0.0),
-            None => f64::INFINITY,
-        };
-        (estimate, bound)
+        match &self.kind {
+            SensorKind::Ideal => (y_m, if y_m.is_finite() { 0.0 } else { f64::INFINITY }),
+            SensorKind::Uncertain { inverse, envelope } => {
+                let estimate = inverse.estimate(y_m).estimate;
+                let bound = match envelope.inputs_consistent_with(y_m) {
+                    Some((lo, hi)) => (estimate - lo).max(hi - estimate).max(0.0),
+                    None => f64::INFINITY,
+                };
+                (estimate, bound)
+            }
+        }
     }
 
     /// `sup δ̄_y(y_m)` over `samples` readings in `[−range, range]` (with 0).
@@ -79,9 +131,12 @@ impl SensorChannel {
             .fold(0.0, f64::max)
     }
 
-    /// The guaranteed envelopes of the sensor loop.
-    pub fn envelope(&self) -> &HysteresisEnvelope {
-        &self.envelope
+    /// The guaranteed envelopes of the sensor loop (`None` for an ideal sensor).
+    pub fn envelope(&self) -> Option<&HysteresisEnvelope> {
+        match &self.kind {
+            SensorKind::Uncertain { envelope, .. } => Some(envelope),
+            SensorKind::Ideal => None,
+        }
     }
 }
 

@@ -9,7 +9,7 @@ use vs_design::dense::{inverse, to_static};
 use vs_design::expm::zoh_discretise;
 use vs_plant::nonlinear::ParameterBox;
 
-use super::channels::{ActuatorChannel, NominalActuator, SensorChannel};
+use super::channels::{ActuatorChannel, NominalActuator, SensorChannel, SensorModel};
 use super::coordinates::OutputCoordinates;
 use super::history::{HistoryBound, HistoryBounds};
 use super::mimo::MimoHysteresisLaw;
@@ -211,6 +211,28 @@ pub fn design_output_zeroing(
     actuators: Option<&[ParameterBox]>,
     options: &OutputZeroingOptions,
 ) -> Result<OutputZeroingDesign, ControlError> {
+    let models: Vec<SensorModel> = sensors
+        .iter()
+        .copied()
+        .map(SensorModel::Uncertain)
+        .collect();
+    design_output_zeroing_with_sensors(coords, observer, &models, actuators, options)
+}
+
+/// As [`design_output_zeroing`], with each sensor channel either uncertain hysteresis or an
+/// ideal sensor ([`SensorModel::Ideal`], `δ_y ≡ 0`: the sensor terms of the bound vanish on
+/// that channel).
+///
+/// # Errors
+/// As [`design_output_zeroing`] (`ChannelCountMismatch` naming `sensor boxes` when there is
+/// not one model per output).
+pub fn design_output_zeroing_with_sensors(
+    coords: OutputCoordinates,
+    observer: ReducedOrderObserver,
+    sensors: &[SensorModel],
+    actuators: Option<&[ParameterBox]>,
+    options: &OutputZeroingOptions,
+) -> Result<OutputZeroingDesign, ControlError> {
     options.validate()?;
     let m = coords.n_outputs();
     let count = |what, found: usize| {
@@ -231,7 +253,7 @@ pub fn design_output_zeroing(
     let sensors = sensors
         .iter()
         .enumerate()
-        .map(|(i, b)| SensorChannel::new(*b, i))
+        .map(|(i, s)| SensorChannel::from_model(*s, i))
         .collect::<Result<Vec<_>, _>>()?;
     let sensor_bound: Vec<f64> = sensors
         .iter()

@@ -8,7 +8,8 @@
 //!   (A11, A12, A21, A22, B1, B2) of section III.
 //! - [`observer`]: the reduced-order observer (4) on `η = x1 + L y`, L by pole placement on
 //!   the dual pair, and the peak gains of its error system from the uncertainties.
-//! - [`gain_search`]: L chosen to minimise the weighted peak gains from the uncertainties.
+//! - [`gain_search`]: L chosen to minimise the weighted peak gains from the uncertainties, or
+//!   the peak of the whole bound Ξ (initial-error and direct terms included).
 //! - [`channels`]: the sensor and actuator channels, built on the guaranteed envelopes of an
 //!   uncertain hysteresis and the inverses law (10) rests on
 //!   ([`vs_plant::nonlinear::hysteresis::envelope`], re-exported here as
@@ -33,14 +34,15 @@ pub mod sensor_only;
 pub mod siso;
 
 pub use crate::sliding_mode::SwitchingFunction;
-pub use channels::{ActuatorChannel, NominalActuator, SensorChannel};
+pub use channels::{ActuatorChannel, NominalActuator, SensorChannel, SensorModel};
 pub use coordinates::OutputCoordinates;
 pub use design::{
     BoundMemory, KnownPart, MAX_HISTORY_SAMPLES, OutputZeroingDesign, OutputZeroingOptions,
-    design_output_zeroing,
+    design_output_zeroing, design_output_zeroing_with_sensors,
 };
 pub use gain_search::{
-    GainSearchOptions, InfluenceOptimalGain, influence_objective, influence_optimal_gain,
+    ForcedTerm, GainSearchOptions, InfluenceObjective, InfluenceOptimalGain, influence_objective,
+    influence_optimal_gain, search_objective,
 };
 pub use mimo::MimoHysteresisLaw;
 pub use observer::{ObserverInfluence, ReducedOrderObserver};

@@ -8,8 +8,8 @@ use faer::Mat;
 use nalgebra::{Matrix2, Vector2};
 use vs_control::ControlError;
 use vs_control::output_zeroing::{
-    GainSearchOptions, OutputCoordinates, ReducedOrderObserver, influence_objective,
-    influence_optimal_gain,
+    ForcedTerm, GainSearchOptions, InfluenceObjective, OutputCoordinates, ReducedOrderObserver,
+    influence_objective, influence_optimal_gain, search_objective,
 };
 use vs_design::dense::from_rows;
 use vs_design::placement::PlacementOptions;
@@ -291,5 +291,203 @@ fn the_gain_search_refuses_bad_input() {
             &[]
         ),
         Err(ControlError::ChannelCountMismatch { .. })
+    ));
+}
+
+/// `J_Ξ(L) = sup_t Ξ(t)` for m = 1, independently: nalgebra's exponential at every node of
+/// a fixed grid of 1 ms over 60 s, the forced integral by the composite trapezoid on that
+/// grid, Λ and ε0 from the matrices. +∞ if A(L) is not Hurwitz.
+fn reference_bound_peak(
+    coords: &OutputCoordinates,
+    l: Vector2<f64>,
+    w: (f64, f64),
+    r0: f64,
+    accumulated: bool,
+) -> f64 {
+    let m2 = |m: faer::MatRef<'_, f64>| Matrix2::from_fn(|i, j| m[(i, j)]);
+    let v2 = |m: faer::MatRef<'_, f64>| Vector2::new(m[(0, 0)], m[(1, 0)]);
+    let a11 = m2(coords.a11());
+    let a12 = v2(coords.a12());
+    let a21 = Vector2::new(coords.a21()[(0, 0)], coords.a21()[(0, 1)]);
+    let a22 = coords.a22()[(0, 0)];
+    let b1 = v2(coords.b1());
+    let b2 = coords.b2()[(0, 0)];
+    let a_l = a11 + l * a21.transpose();
+    if a_l.complex_eigenvalues().iter().any(|z| z.re >= 0.0) {
+        return f64::INFINITY;
+    }
+    let b_y = a12 + l * a22 - a_l * l;
+    let b_u = b1 + l * b2;
+    let eps0 = r0 + l.norm() * w.0;
+    let direct = (a22 - a21.dot(&l)).abs() * w.0;
+    let (horizon, intervals) = (60.0, 60_000);
+    let h = horizon / intervals as f64;
+    let (mut integral, mut last, mut peak) = (0.0, 0.0, 0.0_f64);
+    for s in 0..=intervals {
+        let e = (a_l * (s as f64 * h)).exp();
+        let row = e.transpose() * a21;
+        let f = w.0 * row.dot(&b_y).abs() + w.1 * row.dot(&b_u).abs();
+        if s > 0 {
+            integral += 0.5 * h * (last + f);
+        }
+        last = f;
+        let transient = eps0 * row.norm();
+        peak = peak.max(if accumulated {
+            transient + integral
+        } else {
+            transient
+        });
+    }
+    if accumulated {
+        peak + direct
+    } else {
+        peak + integral + direct
+    }
+}
+
+const R0: f64 = 0.5;
+
+fn bound_objective(accumulated: bool) -> InfluenceObjective {
+    InfluenceObjective::BoundPeak {
+        initial_state_bound: R0,
+        forced: if accumulated {
+            ForcedTerm::Accumulated
+        } else {
+            ForcedTerm::Constant
+        },
+    }
+}
+
+#[test]
+fn the_bound_objective_matches_an_independent_quadrature() {
+    let coords = coordinates();
+    let w = (W_Y[0], W_U[0]);
+    for l in [
+        Vector2::new(0.0, 0.0),
+        Vector2::new(-0.4, 0.2),
+        Vector2::new(-2.0, 1.5),
+        Vector2::new(0.5, -0.2),
+    ] {
+        let gain = Mat::from_fn(2, 1, |i, _| l[i]);
+        let obs = ReducedOrderObserver::with_gain(&coords, gain.as_ref()).unwrap();
+        for accumulated in [false, true] {
+            let ours =
+                search_objective(&coords, &obs, &W_Y, &W_U, &bound_objective(accumulated)).unwrap();
+            let theirs = reference_bound_peak(&coords, l, w, R0, accumulated);
+            // The toolkit's trapezoid (200 steps per time constant) and its grid's supremum
+            // against a 1 ms grid: 1e-4 relative covers both.
+            assert!(
+                (ours - theirs).abs() <= 1e-4 * theirs,
+                "{l:?} {accumulated}: {ours} vs {theirs}"
+            );
+        }
+        // The constant form is never below the accumulated one (sup of a sum ≤ sum of sups,
+        // and the integral only grows), and both exceed the peak-gain objective by at least
+        // the initial-error term at t = 0 plus the direct term.
+        let constant = reference_bound_peak(&coords, l, w, R0, false);
+        let accumulated = reference_bound_peak(&coords, l, w, R0, true);
+        let peak_gains = reference_objective(&coords, l, w);
+        assert!(constant >= accumulated * (1.0 - 1e-12));
+        assert!(
+            constant
+                >= peak_gains + (R0 + l.norm() * w.0) * coords.a21().norm_l2() - 1e-6 * constant
+        );
+    }
+}
+
+#[test]
+fn the_bound_peak_search_finds_a_minimum_that_weighs_the_gain() {
+    let coords = coordinates();
+    let w = (W_Y[0], W_U[0]);
+    let placed = ReducedOrderObserver::by_placement(
+        &coords,
+        &[Complex64::new(-1.0, 0.0), Complex64::new(-2.0, 0.0)],
+        &PlacementOptions::default(),
+    )
+    .unwrap();
+    for accumulated in [false, true] {
+        let options = GainSearchOptions {
+            objective: bound_objective(accumulated),
+            ..GainSearchOptions::default()
+        };
+        let best = influence_optimal_gain(&coords, placed.gain(), &W_Y, &W_U, &options).unwrap();
+        assert!(best.converged, "{best:?}");
+        let a_l = coords.a11() + best.observer.gain() * coords.a21();
+        for z in vs_design::dense::eigenvalues(a_l.as_ref()).unwrap() {
+            assert!(z.re < 0.0, "{z}");
+        }
+        let l = Vector2::new(best.observer.gain()[(0, 0)], best.observer.gain()[(1, 0)]);
+        let j_star = reference_bound_peak(&coords, l, w, R0, accumulated);
+        assert!(
+            (best.objective - j_star).abs() <= 1e-4 * j_star,
+            "{} vs {j_star}",
+            best.objective
+        );
+        // Better than the placed start and than the peak-gain optimum L = −B1/B2, which
+        // ignores the initial-error and direct terms.
+        let j_placed = reference_bound_peak(
+            &coords,
+            Vector2::new(placed.gain()[(0, 0)], placed.gain()[(1, 0)]),
+            w,
+            R0,
+            accumulated,
+        );
+        let j_kink = reference_bound_peak(&coords, Vector2::new(-0.4, 0.2), w, R0, accumulated);
+        assert!(j_star < j_placed, "{j_star} vs placed {j_placed}");
+        assert!(j_star <= j_kink * (1.0 + 1e-6), "{j_star} vs {j_kink}");
+        // A minimum of the independent objective up to the quadratures' disagreement: no
+        // neighbour at ±δ along the axes and the diagonals is better by more than 1e-4.
+        for d in directions() {
+            for sign in [1.0, -1.0] {
+                let near =
+                    reference_bound_peak(&coords, l + d * (sign * DELTA), w, R0, accumulated);
+                assert!(near >= j_star * (1.0 - 1e-4), "{d:?}: {near} < {j_star}");
+            }
+        }
+    }
+}
+
+#[test]
+fn the_bound_objective_refuses_a_bad_initial_state_bound() {
+    let coords = coordinates();
+    let start = Mat::<f64>::zeros(2, 1);
+    for r0 in [-1.0, f64::NAN, f64::INFINITY] {
+        let objective = InfluenceObjective::BoundPeak {
+            initial_state_bound: r0,
+            forced: ForcedTerm::Constant,
+        };
+        let options = GainSearchOptions {
+            objective,
+            ..GainSearchOptions::default()
+        };
+        assert!(matches!(
+            influence_optimal_gain(&coords, start.as_ref(), &W_Y, &W_U, &options),
+            Err(ControlError::InvalidParameter {
+                name: "initial_state_bound",
+                ..
+            })
+        ));
+        let obs = ReducedOrderObserver::with_gain(&coords, start.as_ref()).unwrap();
+        assert!(matches!(
+            search_objective(&coords, &obs, &W_Y, &W_U, &objective),
+            Err(ControlError::InvalidParameter {
+                name: "initial_state_bound",
+                ..
+            })
+        ));
+    }
+    // An observer of another plant (one reduced state, not two).
+    let small = StateSpace::strictly_proper(
+        from_rows("A", &[&[-1.0, 1.0], &[1.0, -1.0]]).unwrap(),
+        from_rows("B", &[&[1.0], &[1.0]]).unwrap(),
+        from_rows("C", &[&[0.0, 1.0]]).unwrap(),
+    )
+    .unwrap();
+    let n = from_rows("N", &[&[1.0, 0.0]]).unwrap();
+    let small = OutputCoordinates::with_complement(&small, n.as_ref()).unwrap();
+    let other = ReducedOrderObserver::with_gain(&small, Mat::zeros(1, 1).as_ref()).unwrap();
+    assert!(matches!(
+        search_objective(&coords, &other, &W_Y, &W_U, &bound_objective(true)),
+        Err(ControlError::Design(_))
     ));
 }

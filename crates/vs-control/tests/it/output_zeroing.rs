@@ -7,10 +7,11 @@ use faer::Mat;
 use nalgebra::SVector;
 use vs_control::output_zeroing::{
     KnownPart, LawInputs, OutputCoordinates, OutputZeroingOptions, ReducedOrderObserver,
-    SwitchingFunction, check_output_zeroing_plant, design_output_zeroing,
+    SensorChannel, SensorModel, SwitchingFunction, check_output_zeroing_plant,
+    design_output_zeroing, design_output_zeroing_with_sensors,
 };
 use vs_control::{ControlError, Controller, LoopMeasurement};
-use vs_design::dense::{eigenvalues, inverse};
+use vs_design::dense::{eigenvalues, from_rows, inverse};
 use vs_design::placement::PlacementOptions;
 use vs_design::{Complex64, StateSpace};
 use vs_plant::models::b747::{B747Inputs, B747Lateral, LateralOutput};
@@ -309,5 +310,100 @@ fn bad_input_is_refused_with_its_variant() {
     assert!(matches!(
         ReducedOrderObserver::with_gain(&coords, unstable.as_ref()),
         Err(ControlError::InvalidParameter { .. })
+    ));
+}
+
+/// A third-order plant that is not the papers' (y = x3, CB = 1, stable zero dynamics).
+fn third_order() -> OutputCoordinates {
+    let sys = StateSpace::strictly_proper(
+        from_rows(
+            "A",
+            &[&[-1.0, 0.5, 1.0], &[0.0, -2.0, 0.5], &[1.0, -0.5, -0.3]],
+        )
+        .unwrap(),
+        from_rows("B", &[&[0.4], &[-0.2], &[1.0]]).unwrap(),
+        from_rows("C", &[&[0.0, 0.0, 1.0]]).unwrap(),
+    )
+    .unwrap();
+    let n = from_rows("N", &[&[1.0, 0.0, 0.0], &[0.0, 1.0, 0.0]]).unwrap();
+    OutputCoordinates::with_complement(&sys, n.as_ref()).unwrap()
+}
+
+#[test]
+fn an_ideal_sensor_channel_removes_the_sensor_terms() {
+    let ideal = SensorChannel::ideal();
+    assert!(ideal.is_ideal() && ideal.envelope().is_none());
+    assert_eq!(ideal.estimate(0.7), (0.7, 0.0));
+    assert!(ideal.estimate(f64::NAN).1.is_infinite());
+    assert_eq!(ideal.largest_bound(1.0, 11), 0.0);
+    let coords = third_order();
+    let obs = ReducedOrderObserver::by_placement(
+        &coords,
+        &[Complex64::new(-1.0, 0.0), Complex64::new(-2.0, 0.0)],
+        &PlacementOptions::default(),
+    )
+    .unwrap();
+    let r0 = 0.3;
+    let options = OutputZeroingOptions {
+        eta: 0.0,
+        known_part: KnownPart::Cancelled,
+        initial_state_bound: r0,
+        ..OutputZeroingOptions::default()
+    };
+    let design = design_output_zeroing_with_sensors(
+        coords.clone(),
+        obs.clone(),
+        &[SensorModel::Ideal],
+        None,
+        &options,
+    )
+    .unwrap();
+    assert_eq!(design.sensor_error_bound(), &[0.0]);
+    // ε0 = r0 + ‖L‖ δ̄_y = r0 exactly.
+    assert_eq!(design.initial_error_bound(), r0);
+    let mut c = design.sensor_only_controller::<2, 1>(0.01).unwrap();
+    let y_m = 0.2;
+    let v = c.update(&LoopMeasurement {
+        time: 0.0,
+        reference: SVector::zeros(),
+        model_state: SVector::zeros(),
+        measured_output: SVector::<f64, 1>::new(y_m),
+    });
+    let LawInputs { known, bound, .. } = *c.last_law_inputs();
+    // From the matrices: η̂(0) = L ŷ with ŷ = y_m, so φ0 = A22 y_m; without sensor and
+    // actuator uncertainty Ξ(0) is the initial-error term alone, ‖A21‖₂ r0; and law (6)
+    // gives B2 v = −(φ0 + Ξ sgn y_m).
+    let a21 = coords.a21();
+    let a21_norm = (a21[(0, 0)].powi(2) + a21[(0, 1)].powi(2)).sqrt();
+    assert!((known[0] - coords.a22()[(0, 0)] * y_m).abs() <= 1e-12);
+    assert!((bound[0] - a21_norm * r0).abs() <= 1e-12, "{}", bound[0]);
+    let b2 = coords.b2()[(0, 0)];
+    assert!((b2 * v[0] + known[0] + bound[0]).abs() <= 1e-12);
+    // The same plant with an uncertain sensor: the bound is larger by at least the direct
+    // term Λ δ̄_y(y_m) and the sensor's share of ε0.
+    let uncertain =
+        design_output_zeroing(coords.clone(), obs, &[sensor_box(0.35)], None, &options).unwrap();
+    let mut c = uncertain.sensor_only_controller::<2, 1>(0.01).unwrap();
+    c.update(&LoopMeasurement {
+        time: 0.0,
+        reference: SVector::zeros(),
+        model_state: SVector::zeros(),
+        measured_output: SVector::<f64, 1>::new(y_m),
+    });
+    assert!(uncertain.sensor_error_bound()[0] > 0.0);
+    assert!(
+        c.last_law_inputs().bound[0]
+            > bound[0] + a21_norm * (uncertain.initial_error_bound() - r0) - 1e-12
+    );
+    // One model per output.
+    assert!(matches!(
+        design_output_zeroing_with_sensors(
+            coords,
+            design.observer().clone(),
+            &[SensorModel::Ideal, SensorModel::Ideal],
+            None,
+            &options
+        ),
+        Err(ControlError::ChannelCountMismatch { .. })
     ));
 }

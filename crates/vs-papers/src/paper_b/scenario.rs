@@ -12,12 +12,15 @@
 //! [`DESIGN_INTERSECTION_UNCERTAINTY`] (35 %) on the intersections and
 //! [`DESIGN_SLOPE_UNCERTAINTY`] (15 %) on the slopes.
 
+use std::sync::Mutex;
+
 use faer::Mat;
 use nalgebra::SVector;
 use vs_control::output_zeroing::{
-    BoundMemory, KnownPart, MimoHysteresisLaw, NominalActuator, OutputCoordinates,
-    OutputZeroingController, OutputZeroingDesign, OutputZeroingOptions, ReducedOrderObserver,
-    SensorOnlyLaw, SisoHysteresisLaw, SwitchingFunction, design_output_zeroing,
+    BoundMemory, ForcedTerm, GainSearchOptions, InfluenceObjective, KnownPart, MimoHysteresisLaw,
+    NominalActuator, OutputCoordinates, OutputZeroingController, OutputZeroingDesign,
+    OutputZeroingOptions, ReducedOrderObserver, SensorModel, SensorOnlyLaw, SisoHysteresisLaw,
+    SwitchingFunction, design_output_zeroing_with_sensors, influence_optimal_gain,
 };
 use vs_control::{Controller, LoopMeasurement};
 use vs_design::placement::PlacementOptions;
@@ -59,6 +62,27 @@ pub const SENSOR_NOMINAL: HysteresisCoefficients = HysteresisCoefficients {
     c_r: 0.02,
     c_b: -0.02,
 };
+
+/// The tentative reading of the print's sensor values (derivation, section 7): the
+/// documented sensor with intersections ±0.5 instead of ±0.02.
+pub const PRINT_READING_SENSOR: HysteresisCoefficients = HysteresisCoefficients {
+    c_t: 0.5,
+    c_l: -0.5,
+    c_r: 0.5,
+    c_b: -0.5,
+    ..SENSOR_NOMINAL
+};
+
+/// The tentative reading of the print's actuator values: the documented rudder with
+/// `m_i = m_b = 0.5`.
+pub const PRINT_READING_ACTUATOR: HysteresisCoefficients = HysteresisCoefficients {
+    m_i: 0.5,
+    m_b: 0.5,
+    ..ACTUATOR_NOMINAL
+};
+
+/// The boundary layer of the tentative reading (rad/s).
+pub const PRINT_READING_LAYER: f64 = 0.05;
 
 /// The variation of the true intersections from the nominal ones (paper: 25 %).
 pub const TRUE_INTERSECTION_VARIATION: f64 = 0.25;
@@ -184,6 +208,12 @@ pub struct Reading {
     /// [`HISTORY_HORIZON`] with a sound tail). Otherwise constants over the output and
     /// command ranges.
     pub history_bounds: bool,
+    /// The observer gain L chosen to minimise the uncertainty's influence on the bound Ξ
+    /// (the largest value over time of Ξ with its initial-error and direct terms,
+    /// [`InfluenceObjective::BoundPeak`], accumulated from an empty history with the
+    /// history-dependent bounds), searched from the pole-placed gain. Otherwise L places the
+    /// observer poles.
+    pub optimal_observer: bool,
 }
 
 /// The exact part of the history-dependent bounds' convolution (s).
@@ -195,12 +225,14 @@ impl Reading {
         law_as_printed: true,
         memoryless_actuator: true,
         history_bounds: true,
+        optimal_observer: true,
     };
     /// The earlier reading.
     pub const EARLIER: Reading = Reading {
         law_as_printed: false,
         memoryless_actuator: false,
         history_bounds: false,
+        optimal_observer: false,
     };
 }
 
@@ -224,6 +256,11 @@ pub struct PaperBOptions {
     pub initial_state: [f64; 4],
     /// Which of the paper's settings the design follows.
     pub reading: Reading,
+    /// The nominal rudder hysteresis (the design box's centre; the true element is its
+    /// variation). Default [`ACTUATOR_NOMINAL`].
+    pub actuator_nominal: HysteresisCoefficients,
+    /// The nominal yaw-rate sensor hysteresis. Default [`SENSOR_NOMINAL`].
+    pub sensor_nominal: HysteresisCoefficients,
 }
 
 impl PaperBOptions {
@@ -248,6 +285,8 @@ impl PaperBOptions {
             },
             initial_state: INITIAL_STATE,
             reading,
+            actuator_nominal: ACTUATOR_NOMINAL,
+            sensor_nominal: SENSOR_NOMINAL,
         }
     }
 }
@@ -281,6 +320,28 @@ pub type MimoLoop = ClosedLoop<
     [Hysteresis; 2],
     [Hysteresis; 2],
     OutputZeroingController<2, 2, MimoHysteresisLaw<2>>,
+    4,
+    0,
+    0,
+>;
+/// The SISO loop with an ideal sensor and ideal actuators (Remark 5.1).
+pub type IdealSensorOnlyLoop = ClosedLoop<
+    ExactZoh<4, 1, 1>,
+    NoBlock,
+    Passthrough,
+    Passthrough,
+    OutputZeroingController<3, 1, SensorOnlyLaw<1>>,
+    4,
+    0,
+    0,
+>;
+/// The SISO loop with actuator hysteresis and an ideal sensor (Remark 5.2).
+pub type IdealSensorSisoLoop = ClosedLoop<
+    ExactZoh<4, 1, 1>,
+    NoBlock,
+    [Hysteresis; 1],
+    Passthrough,
+    OutputZeroingController<3, 1, SisoHysteresisLaw>,
     4,
     0,
     0,
@@ -344,8 +405,13 @@ pub fn mimo_coordinates() -> Result<OutputCoordinates, SimError> {
     )?)
 }
 
-fn options(config: &PaperBOptions, command_range: f64) -> OutputZeroingOptions {
+/// ‖x1(0)‖ with 50 % margin (Assumption 2.2: known up to a bounded set).
+fn initial_state_bound(config: &PaperBOptions) -> f64 {
     let x0 = config.initial_state;
+    1.5 * (x0[0] * x0[0] + x0[2] * x0[2] + x0[3] * x0[3]).sqrt()
+}
+
+fn options(config: &PaperBOptions, command_range: f64) -> OutputZeroingOptions {
     OutputZeroingOptions {
         switching: config.switching,
         eta: config.eta,
@@ -368,8 +434,7 @@ fn options(config: &PaperBOptions, command_range: f64) -> OutputZeroingOptions {
         },
         output_range: 0.15,
         command_range,
-        // ‖x1(0)‖ with 50 % margin (Assumption 2.2: known up to a bounded set).
-        initial_state_bound: 1.5 * (x0[0] * x0[0] + x0[2] * x0[2] + x0[3] * x0[3]).sqrt(),
+        initial_state_bound: initial_state_bound(config),
         ..OutputZeroingOptions::default()
     }
 }
@@ -386,20 +451,129 @@ pub fn siso_design(
     config: &PaperBOptions,
     actuator: bool,
 ) -> Result<OutputZeroingDesign, SimError> {
+    siso_design_with_sensor(config, actuator, false)
+}
+
+/// The design of a SISO loop, with or without actuator hysteresis, with the yaw-rate sensor
+/// uncertain or ideal (`y_m = y`, Remarks 5.1 and 5.2).
+///
+/// # Errors
+/// Errors of the control layer.
+pub fn siso_design_with_sensor(
+    config: &PaperBOptions,
+    actuator: bool,
+    ideal_sensor: bool,
+) -> Result<OutputZeroingDesign, SimError> {
     let coords = siso_coordinates()?;
     let observer = ReducedOrderObserver::by_placement(
         &coords,
         &poles(&SISO_OBSERVER_POLES),
         &PlacementOptions::default(),
     )?;
-    let sensors = [design_box(SENSOR_NOMINAL)?];
-    let actuators = [design_box(ACTUATOR_NOMINAL)?];
-    Ok(design_output_zeroing(
+    let sensors = [if ideal_sensor {
+        SensorModel::Ideal
+    } else {
+        SensorModel::Uncertain(design_box(config.sensor_nominal)?)
+    }];
+    let actuators = [design_box(config.actuator_nominal)?];
+    design_with_observer(
+        config,
         coords,
         observer,
         &sensors,
         actuator.then_some(&actuators[..]),
-        &options(config, COMMAND_RANGE),
+        COMMAND_RANGE,
+    )
+}
+
+/// The searched gains so far, keyed by the placed gain, the weights and the objective's
+/// settings (bit patterns): the search is deterministic, and every loop of a reading
+/// rebuilds the same design.
+static OPTIMAL_GAINS: Mutex<Vec<(Vec<u64>, Mat<f64>)>> = Mutex::new(Vec::new());
+
+/// The settings of the gain search of the paper's configuration.
+pub fn gain_search_options(config: &PaperBOptions) -> GainSearchOptions {
+    GainSearchOptions {
+        objective: InfluenceObjective::BoundPeak {
+            initial_state_bound: initial_state_bound(config),
+            forced: if config.reading.history_bounds {
+                ForcedTerm::Accumulated
+            } else {
+                ForcedTerm::Constant
+            },
+        },
+        tolerance: 1e-8,
+        max_evaluations: 4_000,
+        max_restarts: 3,
+        ..GainSearchOptions::default()
+    }
+}
+
+/// The searched gain from the placed design (once per placed gain, weights and settings).
+fn optimal_gain(
+    config: &PaperBOptions,
+    coords: &OutputCoordinates,
+    placed: &OutputZeroingDesign,
+) -> Result<Mat<f64>, SimError> {
+    let start = placed.observer().gain();
+    let search = gain_search_options(config);
+    let key: Vec<u64> = (0..start.ncols())
+        .flat_map(|j| (0..start.nrows()).map(move |i| (i, j)))
+        .map(|(i, j)| start[(i, j)].to_bits())
+        .chain(placed.sensor_error_bound().iter().map(|v| v.to_bits()))
+        .chain(placed.actuator_error_bound().iter().map(|v| v.to_bits()))
+        .chain([
+            initial_state_bound(config).to_bits(),
+            u64::from(config.reading.history_bounds),
+        ])
+        .collect();
+    if let Ok(cache) = OPTIMAL_GAINS.lock() {
+        if let Some((_, gain)) = cache.iter().find(|(k, _)| *k == key) {
+            return Ok(gain.clone());
+        }
+    }
+    let best = influence_optimal_gain(
+        coords,
+        start,
+        placed.sensor_error_bound(),
+        placed.actuator_error_bound(),
+        &search,
+    )?;
+    let gain = best.observer.gain().to_owned();
+    if let Ok(mut cache) = OPTIMAL_GAINS.lock() {
+        cache.push((key, gain.clone()));
+    }
+    Ok(gain)
+}
+
+/// The design with the pole-placed `observer`, or, when the reading asks for it, with the
+/// gain searched from it (weighted by the placed design's `sup δ̄_y` and `δ̄_u`, which do
+/// not depend on L).
+fn design_with_observer(
+    config: &PaperBOptions,
+    coords: OutputCoordinates,
+    observer: ReducedOrderObserver,
+    sensors: &[SensorModel],
+    actuators: Option<&[ParameterBox]>,
+    command_range: f64,
+) -> Result<OutputZeroingDesign, SimError> {
+    let opts = options(config, command_range);
+    let placed =
+        design_output_zeroing_with_sensors(coords.clone(), observer, sensors, actuators, &opts)?;
+    // With no uncertainty at all (ideal sensors and actuators) the forced part of the bound
+    // vanishes for every L: the placed gain is kept.
+    let certain = placed
+        .sensor_error_bound()
+        .iter()
+        .chain(placed.actuator_error_bound())
+        .all(|w| *w == 0.0);
+    if !config.reading.optimal_observer || certain {
+        return Ok(placed);
+    }
+    let gain = optimal_gain(config, &coords, &placed)?;
+    let observer = ReducedOrderObserver::with_gain(&coords, gain.as_ref())?;
+    Ok(design_output_zeroing_with_sensors(
+        coords, observer, sensors, actuators, &opts,
     )?)
 }
 
@@ -425,27 +599,30 @@ pub fn mimo_design_with_slopes(
         &poles(&MIMO_OBSERVER_POLES),
         &PlacementOptions::default(),
     )?;
-    let sensors = [design_box(SENSOR_NOMINAL)?, design_box(SENSOR_NOMINAL)?];
-    let actuator = uncertainty_box(ACTUATOR_NOMINAL, slope_uncertainty)?;
+    let sensor = SensorModel::Uncertain(design_box(config.sensor_nominal)?);
+    let sensors = [sensor, sensor];
+    let actuator = uncertainty_box(config.actuator_nominal, slope_uncertainty)?;
     let actuators = [actuator, actuator];
-    Ok(design_output_zeroing(
+    design_with_observer(
+        config,
         coords,
         observer,
         &sensors,
         Some(&actuators[..]),
-        &options(config, MIMO_COMMAND_RANGE),
-    )?)
+        MIMO_COMMAND_RANGE,
+    )
 }
 
 /// A true sensor element at the variation, starting on its ascending boundary at `y0`.
-fn sensor_element(variation: Variation, y0: f64) -> Result<Hysteresis, SimError> {
-    let params = HysteresisParams::new(true_coefficients(SENSOR_NOMINAL, variation))?;
+fn sensor_element(config: &PaperBOptions, y0: f64) -> Result<Hysteresis, SimError> {
+    let params = HysteresisParams::new(true_coefficients(config.sensor_nominal, config.variation))?;
     Ok(Hysteresis::new(params, y0, params.ascending(y0))?)
 }
 
 /// A true actuator element at the variation, at rest at (0, 0) (inside the loop).
-fn actuator_element(variation: Variation) -> Result<Hysteresis, SimError> {
-    let params = HysteresisParams::new(true_coefficients(ACTUATOR_NOMINAL, variation))?;
+fn actuator_element(config: &PaperBOptions) -> Result<Hysteresis, SimError> {
+    let params =
+        HysteresisParams::new(true_coefficients(config.actuator_nominal, config.variation))?;
     Ok(Hysteresis::new(params, 0.0, 0.0)?)
 }
 
@@ -482,7 +659,7 @@ pub fn sensor_only_loop(config: &PaperBOptions) -> Result<SensorOnlyLoop, SimErr
         &siso_plant()?,
         config,
         Passthrough,
-        [sensor_element(config.variation, config.initial_state[1])?],
+        [sensor_element(config, config.initial_state[1])?],
         design.sensor_only_controller::<3, 1>(config.controller_period)?,
     )
 }
@@ -496,8 +673,8 @@ pub fn siso_loop(config: &PaperBOptions) -> Result<SisoLoop, SimError> {
     output_feedback_loop(
         &siso_plant()?,
         config,
-        [actuator_element(config.variation)?],
-        [sensor_element(config.variation, config.initial_state[1])?],
+        [actuator_element(config)?],
+        [sensor_element(config, config.initial_state[1])?],
         design.siso_controller::<3>(config.controller_period, (0.0, 0.0))?,
     )
 }
@@ -535,6 +712,38 @@ pub fn siso_loop_with_elements(
     )
 }
 
+/// Remark 5.1's loop: the Theorem 4.1 law with an ideal yaw-rate sensor (`δ_y ≡ 0`, so
+/// `δ_y(0) = 0`) and ideal actuators.
+///
+/// # Errors
+/// Errors of the design, control and simulation layers.
+pub fn ideal_sensor_only_loop(config: &PaperBOptions) -> Result<IdealSensorOnlyLoop, SimError> {
+    let design = siso_design_with_sensor(config, false, true)?;
+    output_feedback_loop(
+        &siso_plant()?,
+        config,
+        Passthrough,
+        Passthrough,
+        design.sensor_only_controller::<3, 1>(config.controller_period)?,
+    )
+}
+
+/// Remark 5.2's loop: the Theorem 5.1 law with the varied actuator hysteresis of `config` and
+/// an ideal yaw-rate sensor.
+///
+/// # Errors
+/// Errors of the design, control and simulation layers.
+pub fn ideal_sensor_siso_loop(config: &PaperBOptions) -> Result<IdealSensorSisoLoop, SimError> {
+    let design = siso_design_with_sensor(config, true, true)?;
+    output_feedback_loop(
+        &siso_plant()?,
+        config,
+        [actuator_element(config)?],
+        Passthrough,
+        design.siso_controller::<3>(config.controller_period, (0.0, 0.0))?,
+    )
+}
+
 /// The 2×2 MIMO loop.
 ///
 /// # Errors
@@ -556,13 +765,10 @@ pub fn mimo_loop_with_slopes(
     output_feedback_loop(
         &mimo_plant()?,
         config,
+        [actuator_element(config)?, actuator_element(config)?],
         [
-            actuator_element(config.variation)?,
-            actuator_element(config.variation)?,
-        ],
-        [
-            sensor_element(config.variation, x0[1])?,
-            sensor_element(config.variation, x0[2] + x0[3])?,
+            sensor_element(config, x0[1])?,
+            sensor_element(config, x0[2] + x0[3])?,
         ],
         design.mimo_controller::<2, 2>(config.controller_period, [(0.0, 0.0); 2])?,
     )
@@ -637,8 +843,8 @@ pub fn yaw_damper_loop(config: &PaperBOptions) -> Result<YawDamperLoop, SimError
     output_feedback_loop(
         &siso_plant()?,
         config,
-        [actuator_element(config.variation)?],
-        [sensor_element(config.variation, config.initial_state[1])?],
+        [actuator_element(config)?],
+        [sensor_element(config, config.initial_state[1])?],
         YawDamper::new(
             YAW_DAMPER_GAIN,
             YAW_DAMPER_WASHOUT,

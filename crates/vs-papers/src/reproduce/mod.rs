@@ -291,10 +291,10 @@ fn findings(ctx: &mut Context) {
          bounds, {} reach the surface (median reaching time {} s).\n\
          - **Paper B.** The printed hysteresis values and parts of the laws are unreadable; with a \
          documented parameter set the laws zero y_m (SISO with actuator and sensor hysteresis: \
-         band entered at {} s) but ask for large commands (up to {} rad of rudder), the MIMO law \
-         holds only with exact actuator slopes, and the true output stays inside the sensor's \
-         loop ({} rad/s). A classical yaw damper with the same hysteresis leaves |y_m| up to {} \
-         rad/s.",
+         band entered at {} s, peak command {} rad of rudder against {} rad under the earlier \
+         reading of the print; the MIMO law with 15 % actuator slope uncertainty peaks at {} \
+         rad), and the true output stays inside the sensor's loop ({} rad/s). A classical yaw \
+         damper with the same hysteresis leaves |y_m| up to {} rad/s.",
         g("paper_a.erzberger.unmatched_entries"),
         g("paper_a.erzberger.state_residual_norm"),
         g("paper_a.switching.printed.sliding_reduced[1].re"),
@@ -318,6 +318,8 @@ fn findings(ctx: &mut Context) {
         g("paper_a.campaign.reaching_time.median"),
         g("paper_b.siso.perturbed.enter_time"),
         g("paper_b.siso.perturbed.max_abs_v"),
+        g("paper_b.settings.earlier.max_abs_v"),
+        g("paper_b.settings.mimo_slopes15.paper.max_abs_v"),
         g("paper_b.siso.perturbed.true_output_after_1s"),
         g("paper_b.contrast.tail_max_abs_ym"),
     );
