@@ -2,7 +2,8 @@
 //! checks (`crates/fuzz/src/surfaces.rs`, with the shared inputs and references of
 //! `crates/fuzz/src/shared.rs`), so that `cargo test` runs them without libFuzzer; then
 //! seeded random inputs through the same checks, and the reference SVD of the targets
-//! against singular values known in closed form.
+//! against singular values known in closed form. The targets `state_space`, `placement` and
+//! `regular_form_surface` (no committed seeds) get seeded random inputs through their checks.
 
 use std::path::Path;
 
@@ -10,12 +11,66 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 use rand::{Rng, SeedableRng};
 
+#[path = "../../../fuzz/src/placement.rs"]
+#[allow(unreachable_pub, dead_code)]
+mod placement;
+#[path = "../../../fuzz/src/regular_form_surface.rs"]
+#[allow(unreachable_pub, dead_code)]
+mod regular_form_surface;
 #[path = "../../../fuzz/src/shared.rs"]
 #[allow(unreachable_pub, dead_code, missing_docs)]
 mod shared;
+#[path = "../../../fuzz/src/state_space.rs"]
+#[allow(unreachable_pub, dead_code)]
+mod state_space;
 #[path = "../../../fuzz/src/surfaces.rs"]
 #[allow(unreachable_pub, dead_code)]
 mod surfaces;
+
+/// Bytes that decode into ordinary values more often than uniform ones do.
+const PALETTE: [u8; 10] = [0x00, 0x01, 0x02, 0x03, 0x10, 0x40, 0x7f, 0x80, 0xc0, 0xff];
+
+/// `runs` seeded random byte strings of up to `max_len` bytes through a target's `check`: not
+/// coverage-guided (that is `crates/fuzz/smoke`), but a draw of the input space in every run of
+/// the suite, with the same checks and the same `arbitrary` decoding as libFuzzer's.
+fn random_pass(seed: u64, runs: usize, max_len: usize, check: fn(&[u8])) {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    for _ in 0..runs {
+        let len = rng.random_range(0..max_len);
+        // Half the inputs from uniform bytes, half with most bytes from a small palette
+        // (which `arbitrary` decodes into small dimensions, small exact numbers and short
+        // lists, so that more inputs get past the constructors to the checks of an `Ok`).
+        let palette = rng.random_bool(0.5);
+        let data: Vec<u8> = (0..len)
+            .map(|_| {
+                if palette && rng.random_bool(0.8) {
+                    PALETTE[rng.random_range(0..PALETTE.len())]
+                } else {
+                    rng.random()
+                }
+            })
+            .collect();
+        check(&data);
+    }
+}
+
+#[test]
+fn random_inputs_pass_the_state_space_checks() {
+    random_pass(1801, 10000, 600, state_space::check);
+}
+
+#[test]
+fn random_inputs_pass_the_placement_checks() {
+    // About 1 in 40 of these inputs is a valid request that is placed (measured once by
+    // counting in the check: 284 placements out of 10,923 calls): most random pole lists do
+    // not have n or n_c entries.
+    random_pass(1802, 20000, 400, placement::check);
+}
+
+#[test]
+fn random_inputs_pass_the_regular_form_checks() {
+    random_pass(1803, 20000, 400, regular_form_surface::check);
+}
 
 #[test]
 fn the_surface_fuzz_seeds_replay_without_failures() {

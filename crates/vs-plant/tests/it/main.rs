@@ -13,6 +13,7 @@
 mod b747;
 mod describing_function;
 mod errors_inventory;
+mod fuzz_pass;
 mod hysteresis;
 mod hysteresis_envelope;
 mod numerical_limits;

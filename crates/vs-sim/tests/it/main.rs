@@ -13,6 +13,7 @@ mod allocation;
 mod builder;
 mod common;
 mod errors_inventory;
+mod fuzz_pass;
 mod integration;
 mod lanes;
 mod loops;
