@@ -44,6 +44,9 @@ use crate::dense::{relative_spectrum_distance, sort_eigenvalues};
 /// Most Newton steps of one eigenvalue refinement.
 const MAX_NEWTON_STEPS: usize = 8;
 
+/// Most Newton steps of a refinement started again from a requested pole.
+const RETRY_NEWTON_STEPS: usize = 40;
+
 /// Relative distance below which two refined eigenvalues count as the same one.
 const DUPLICATE_TOLERANCE: f64 = 1e-10;
 
@@ -113,42 +116,87 @@ pub(super) fn check_closed_loop(
                 return None;
             }
             let x: Vec<Complex64> = (0..n).map(|i| vectors[(i, c)]).collect();
-            refine(&form, &rows, mu, x, &mut scratch)
+            refine(&form, &rows, mu, x, MAX_NEWTON_STEPS, &mut scratch)
         })
         .collect();
-    for (c, &mu) in computed.iter().enumerate() {
-        if let Some(o) = partner(c, mu) {
-            let conjugate = refined.get(o).copied().flatten().map(|l| l.conj());
-            if let Some(slot) = refined.get_mut(c) {
-                *slot = conjugate;
-            }
-        }
-    }
+    fill_partners(&mut refined, &computed, &partner);
     // Two starts refined onto the same eigenvalue would hide the one neither found: both are
     // then discarded.
     let coincide = |p: Complex64, q: Complex64| {
         (p - q).norm() <= DUPLICATE_TOLERANCE * p.norm().max(q.norm()).max(1.0)
     };
-    let mut achieved: Vec<Complex64> = refined
-        .iter()
-        .enumerate()
-        .map(|(c, r)| {
-            let mu = computed
-                .get(c)
-                .copied()
-                .unwrap_or(Complex64::new(f64::NAN, 0.0));
-            match *r {
-                Some(l) => {
-                    let duplicate = refined
-                        .iter()
-                        .enumerate()
-                        .any(|(o, other)| o != c && other.is_some_and(|q| coincide(l, q)));
-                    if duplicate { mu } else { l }
-                }
-                None => mu,
-            }
+    let duplicated = |values: &[Option<Complex64>], c: usize| {
+        values.get(c).copied().flatten().is_some_and(|l| {
+            values
+                .iter()
+                .enumerate()
+                .any(|(o, other)| o != c && other.is_some_and(|q| coincide(l, q)))
         })
-        .collect();
+    };
+    // n converged Newton eigenpairs of M with pairwise distinct eigenvalues are the whole
+    // spectrum of M: nothing is counted twice and nothing is left out.
+    let whole_spectrum = |values: &[Option<Complex64>]| -> Option<Vec<Complex64>> {
+        let all = values.iter().copied().collect::<Option<Vec<_>>>()?;
+        (0..all.len())
+            .all(|c| !duplicated(values, c))
+            .then_some(all)
+    };
+    let mut certified = whole_spectrum(&refined);
+    if certified.is_none() {
+        // Near a defective cluster (κ ≳ 1e11) the double-precision eigenvalues of hi alone
+        // can lie much farther from those of hi + lo than Newton's basin reaches in
+        // MAX_NEWTON_STEPS, while a good gain puts the true eigenvalues next to the requested
+        // poles. The failed starts (then every start) are tried again from the nearest
+        // requested pole not taken by another start, with the same eigenvector; the result is
+        // used only when it is the whole spectrum, as above.
+        for retry_all in [false, true] {
+            let mut second = refined.clone();
+            let mut taken = vec![false; target.len()];
+            for (c, &mu) in computed.iter().enumerate() {
+                let failed = refined.get(c).copied().flatten().is_none() || duplicated(&refined, c);
+                if partner(c, mu).is_some() || !(retry_all || failed) {
+                    continue;
+                }
+                let nearest = target
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| !taken.get(j).copied().unwrap_or(true))
+                    .min_by(|p, q| (p.1 - mu).norm().total_cmp(&(q.1 - mu).norm()));
+                let Some((j, &start)) = nearest else {
+                    continue;
+                };
+                if let Some(t) = taken.get_mut(j) {
+                    *t = true;
+                }
+                let x: Vec<Complex64> = (0..n).map(|i| vectors[(i, c)]).collect();
+                if let Some(slot) = second.get_mut(c) {
+                    *slot = refine(&form, &rows, start, x, RETRY_NEWTON_STEPS, &mut scratch);
+                }
+            }
+            fill_partners(&mut second, &computed, &partner);
+            certified = whole_spectrum(&second);
+            if certified.is_some() {
+                break;
+            }
+        }
+    }
+    let mut achieved: Vec<Complex64> = match certified {
+        Some(all) => all,
+        None => refined
+            .iter()
+            .enumerate()
+            .map(|(c, r)| {
+                let mu = computed
+                    .get(c)
+                    .copied()
+                    .unwrap_or(Complex64::new(f64::NAN, 0.0));
+                match *r {
+                    Some(l) if !duplicated(&refined, c) => l,
+                    _ => mu,
+                }
+            })
+            .collect(),
+    };
     sort_eigenvalues(&mut achieved);
     let accuracy = relative_spectrum_distance(&achieved, target);
 
@@ -170,6 +218,23 @@ pub(super) fn check_closed_loop(
         accuracy,
         backward_error: backward,
     })
+}
+
+/// The member with Im < 0 of each conjugate pair of computed eigenvalues takes the conjugate
+/// of its partner's refinement (`partner` names the partner's index).
+fn fill_partners(
+    refined: &mut [Option<Complex64>],
+    computed: &[Complex64],
+    partner: &impl Fn(usize, Complex64) -> Option<usize>,
+) {
+    for (c, &mu) in computed.iter().enumerate() {
+        if let Some(o) = partner(c, mu) {
+            let conjugate = refined.get(o).copied().flatten().map(|l| l.conj());
+            if let Some(slot) = refined.get_mut(c) {
+                *slot = conjugate;
+            }
+        }
+    }
 }
 
 /// The Hessenberg form `M = Q H Qᵀ` of the balanced closed loop (its `hi` part), on which the
@@ -301,7 +366,7 @@ fn magnitude(z: Complex64) -> f64 {
 }
 
 /// Newton refinement of the eigenpair (λ, x) of `M = hi + lo` (`rows`; `form` the Hessenberg
-/// form of hi); `None` when it does not converge in [`MAX_NEWTON_STEPS`] steps, meets a zero
+/// form of hi); `None` when it does not converge in `max_steps` steps, meets a zero
 /// pivot or leaves the finite range.
 ///
 /// Each step solves the bordered system `[[M − λ I, −x], [cᵀ, 0]] [δx; δλ] = [−r; 0]` with the
@@ -321,6 +386,7 @@ fn refine(
     rows: &RowMajorPair,
     mut lambda: Complex64,
     mut x: Vec<Complex64>,
+    max_steps: usize,
     scratch: &mut Scratch,
 ) -> Option<Complex64> {
     let n = form.n;
@@ -340,7 +406,7 @@ fn refine(
     for v in x.iter_mut() {
         *v /= pivot;
     }
-    for _ in 0..MAX_NEWTON_STEPS {
+    for _ in 0..max_steps {
         // Residual r = M x − λ x in doubled precision, rounded once, and r̃ = Qᵀ r, x̃ = Qᵀ x.
         residual(rows, lambda, &x, &mut scratch.x_split, &mut scratch.r);
         form.to_hessenberg(&scratch.r, &mut scratch.r_h);
@@ -774,6 +840,50 @@ fn dot2(terms: impl Iterator<Item = (f64, f64)>) -> (f64, f64) {
 mod tests {
     use super::*;
 
+    /// The check on scipy's gains (not ours) of the ten-state cases of the seeded suite
+    /// (`tests/reference/placement_suite.py`), against mpmath's 40-digit pole errors of the
+    /// same gains committed beside them: the reported accuracy is the true error to 1 %, up to
+    /// κ(V) = 3.7e11 (`n10m1_14`, where the double-precision eigenvalues are off by 2.3e-2
+    /// and the check reported that figure before it retried from the requested poles).
+    #[test]
+    fn accuracy_of_scipy_gains_is_mpmaths_true_error() {
+        let text = include_str!("../../tests/reference/placement_suite.txt");
+        let numbers = |line: &str| -> Vec<f64> {
+            line.split_whitespace()
+                .skip(1)
+                .map(|w| w.parse::<f64>().unwrap())
+                .collect()
+        };
+        let lines: Vec<&str> = text.lines().collect();
+        let mut checked = 0;
+        for (i, line) in lines.iter().enumerate() {
+            let words: Vec<&str> = line.split_whitespace().collect();
+            if words.first() != Some(&"case") || words.get(2) != Some(&"10") {
+                continue;
+            }
+            let (n, m) = (10, 1);
+            let a = numbers(lines[i + 1]);
+            let b = numbers(lines[i + 2]);
+            let p = numbers(lines[i + 3]);
+            let k = numbers(lines[i + 4]);
+            let truth = numbers(lines[i + 5])[1];
+            let a = Mat::from_fn(n, n, |r, c| a[r * n + c]);
+            let b = Mat::from_fn(n, m, |r, c| b[r * m + c]);
+            let k = Mat::from_fn(m, n, |r, c| k[r * n + c]);
+            let poles: Vec<Complex64> = p.chunks(2).map(|z| Complex64::new(z[0], z[1])).collect();
+            let check = check_closed_loop(a.as_ref(), b.as_ref(), k.as_ref(), &poles, 1.0)
+                .unwrap_or_else(|e| panic!("{}: {e}", words[1]));
+            assert!(
+                (check.accuracy - truth).abs() <= 1e-2 * truth + 1e-15,
+                "{}: reported {:e}, mpmath {truth:e}",
+                words[1],
+                check.accuracy
+            );
+            checked += 1;
+        }
+        assert_eq!(checked, 15);
+    }
+
     #[test]
     fn dot2_is_exact_on_a_cancelling_sum() {
         // 1e16 + 1 − 1e16 = 1, lost entirely in plain double arithmetic.
@@ -844,7 +954,15 @@ mod tests {
         let x = vec![Complex64::new(1.0, 0.0), Complex64::new(root, 0.0)];
         let rows = RowMajorPair::new(hi.as_ref(), lo.as_ref());
         let form = HessenbergForm::new(hi.as_ref());
-        let l = refine(&form, &rows, start, x, &mut Scratch::new(2)).unwrap();
+        let l = refine(
+            &form,
+            &rows,
+            start,
+            x,
+            MAX_NEWTON_STEPS,
+            &mut Scratch::new(2),
+        )
+        .unwrap();
         assert!((l.re - (1.0 + root)).abs() <= 4.0 * f64::EPSILON, "{l}");
     }
 

@@ -60,9 +60,12 @@ fn every_case_scipy_places_is_placed_at_least_as_accurately() {
     let mut refusals = 0;
     for case in &cases {
         // scipy's own gain misses the default tolerance (1e-6) in one case (n10m1_14, true
-        // error 8.6e-6, κ(V) ≈ 3.7e11). Every method here gives gains that truly miss by
-        // 1.6e-2 … 3.1e-2 there (measured with these refined eigenvalues), and the default
-        // must refuse them; that refusal is right, but scipy's YT gain is better in this case.
+        // error 8.6e-6, κ(V) ≈ 3.7e11). The gains of the methods here miss it too (mpmath's
+        // 40-digit errors of the gains printed by this build: robust 2.3e-5, controller
+        // Hessenberg 1.5e-6, Ackermann 4.8e-6), so the default must refuse them; the check's
+        // own accuracy on that case is tested against mpmath in `placement::check` (the
+        // test's `accurate_closed_loop_eigenvalues` are not accurate there: 2.9e-2 for
+        // scipy's gain).
         if case.scipy_true_error > 1e-6 {
             let refused = place_poles(
                 case.a.as_ref(),
