@@ -604,10 +604,21 @@ impl Placement {
 
 /// 2-norm condition number of the eigenvector matrix of `m`, columns scaled to unit length
 /// (infinite for a defective or numerically defective matrix).
+///
+/// A repeated eigenvalue (eigenvalues within [`MULTIPLICITY_TOLERANCE`] of each other,
+/// grouped transitively) has no preferred eigenvectors: any basis of its eigenspace is one,
+/// and the eigenvalue solver returns an arbitrary one, whose condition can be far above that
+/// of the best. The group's vectors are then replaced by an orthonormal basis of their span
+/// (modified Gram–Schmidt, twice), as the robust placement's own eigenvector matrix has it,
+/// provided that span is an eigenspace: `‖M Q − λ̄ Q‖_F ≤ MULTIPLICITY_TOLERANCE ‖M‖_F`
+/// (λ̄ the group's mean). A defective or nearly defective group fails that test (its computed
+/// vectors are nearly parallel and do not span an invariant subspace on which M is λ̄ I) and
+/// keeps its computed vectors and so its large condition.
 pub(crate) fn eigenvector_condition(m: MatRef<'_, f64>) -> Result<f64, DesignError> {
     let evd = m.eigen().map_err(|_| DesignError::NoConvergence {
         what: "eigenvalue decomposition",
     })?;
+    let values: Vec<Complex64> = evd.S().column_vector().iter().copied().collect();
     let mut v = evd.U().to_owned();
     for j in 0..v.ncols() {
         let norm = v.col(j).norm_l2();
@@ -617,7 +628,86 @@ pub(crate) fn eigenvector_condition(m: MatRef<'_, f64>) -> Result<f64, DesignErr
             }
         }
     }
+    let m_norm = m.norm_l2();
+    for group in repeated_groups(&values) {
+        let Some(lambda) = group_mean(&values, &group) else {
+            continue;
+        };
+        let Some(q) = orthonormal_columns(v.as_ref(), &group) else {
+            continue;
+        };
+        // ‖M Q − λ̄ Q‖_F for the candidate basis.
+        let mq = to_complex(m) * &q;
+        let residual = (&mq - &q * faer::Scale(lambda)).norm_l2();
+        if residual <= MULTIPLICITY_TOLERANCE * m_norm {
+            for (col, &j) in group.iter().enumerate() {
+                for i in 0..v.nrows() {
+                    v[(i, j)] = q[(i, col)];
+                }
+            }
+        }
+    }
     complex_condition(v.as_ref())
+}
+
+/// The groups (of two or more indices) of eigenvalues that count as one repeated eigenvalue:
+/// within [`MULTIPLICITY_TOLERANCE`] of each other, transitively.
+fn repeated_groups(values: &[Complex64]) -> Vec<Vec<usize>> {
+    let label = poles::clusters(values);
+    let n = values.len();
+    (0..n)
+        .map(|root| {
+            (0..n)
+                .filter(|&i| label.get(i) == Some(&root))
+                .collect::<Vec<_>>()
+        })
+        .filter(|members| members.len() >= 2)
+        .collect()
+}
+
+/// The mean of the group's eigenvalues.
+fn group_mean(values: &[Complex64], group: &[usize]) -> Option<Complex64> {
+    let sum: Complex64 = group.iter().filter_map(|&i| values.get(i)).sum();
+    (!group.is_empty()).then(|| sum / group.len() as f64)
+}
+
+/// An orthonormal basis of the span of the columns `group` of `v` (modified Gram–Schmidt,
+/// each column orthogonalised twice); `None` when they are numerically dependent.
+fn orthonormal_columns(v: MatRef<'_, Complex64>, group: &[usize]) -> Option<Mat<Complex64>> {
+    let n = v.nrows();
+    let mut q = Mat::<Complex64>::zeros(n, group.len());
+    for (col, &j) in group.iter().enumerate() {
+        if j >= v.ncols() {
+            return None;
+        }
+        let mut x: Vec<Complex64> = (0..n).map(|i| v[(i, j)]).collect();
+        let start = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        for _ in 0..2 {
+            for prev in 0..col {
+                let dot: Complex64 = x
+                    .iter()
+                    .enumerate()
+                    .map(|(i, xi)| q[(i, prev)].conj() * xi)
+                    .sum();
+                for (i, xi) in x.iter_mut().enumerate() {
+                    *xi -= dot * q[(i, prev)];
+                }
+            }
+        }
+        let norm = x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        if norm.is_nan() || norm <= 1e-6 * start {
+            return None;
+        }
+        for (i, xi) in x.iter().enumerate() {
+            q[(i, col)] = xi / norm;
+        }
+    }
+    Some(q)
+}
+
+/// A real matrix as a complex one.
+fn to_complex(m: MatRef<'_, f64>) -> Mat<Complex64> {
+    Mat::from_fn(m.nrows(), m.ncols(), |i, j| Complex64::new(m[(i, j)], 0.0))
 }
 
 /// 2-norm condition number σ_max / σ_min of a complex square matrix.
@@ -633,4 +723,44 @@ pub(crate) fn complex_condition(m: MatRef<'_, Complex64>) -> Result<f64, DesignE
         return Ok(f64::INFINITY);
     }
     Ok(max / min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `M = V diag(−1, −1, −2) V⁻¹` with V = [q₁ q₂ v₃], q₁ and q₂ orthonormal: any
+    /// orthonormal basis of the double eigenvalue's eigenspace gives the singular values of V
+    /// (a unitary change of basis inside the block), so the figure must be `cond(V)` from an
+    /// SVD of V itself, whatever basis the eigenvalue solver returns; a Jordan block keeps its
+    /// (numerically infinite or huge) condition.
+    #[test]
+    fn a_repeated_eigenvalue_is_judged_by_an_orthonormal_basis_of_its_eigenspace() {
+        let s = 1.0 / 2f64.sqrt();
+        let v = Mat::<f64>::from_fn(3, 3, |i, j| {
+            [[s, s, 0.6], [s, -s, 0.0], [0.0, 0.0, 0.8]][i][j]
+        });
+        let d = Mat::<f64>::from_fn(
+            3,
+            3,
+            |i, j| {
+                if i == j { [-1.0, -1.0, -2.0][i] } else { 0.0 }
+            },
+        );
+        use faer::linalg::solvers::DenseSolveCore;
+        let m = &v * &d * v.partial_piv_lu().inverse();
+        let singular = v.singular_values().unwrap();
+        let expected = singular[0] / singular[2];
+        let got = eigenvector_condition(m.as_ref()).unwrap();
+        assert!(
+            (got - expected).abs() <= 1e-10 * expected,
+            "{got} vs cond(V) = {expected}"
+        );
+
+        let jordan = Mat::<f64>::from_fn(3, 3, |i, j| {
+            [[-1.0, 1.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -2.0]][i][j]
+        });
+        let defective = eigenvector_condition(jordan.as_ref()).unwrap();
+        assert!(defective > 1e6, "Jordan block: {defective}");
+    }
 }

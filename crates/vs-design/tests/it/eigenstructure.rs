@@ -131,9 +131,10 @@ fn direct_assignment_matches_scipy() {
 /// Robust assignment: the eigenvalues are met, and the reduced eigenvector condition is no
 /// worse than scipy's robust placement on the same reduced pair (KNV0, or YT when the set has
 /// a complex pair, since scipy's KNV0 takes real poles only), within 1 % for the different
-/// stopping rules of the sweeps. Known gap: with a repeated eigenvalue (the third case, −1
-/// twice) the sweeps stop at 2.738 where scipy's KNV0 reaches 2.474 (11 % worse); that case is
-/// held to 12 % and the gap is recorded in `docs/numerical-limits.md`.
+/// stopping rules of the sweeps. With a repeated eigenvalue (the third case, −1 twice) the
+/// condition is that of an orthonormal basis of the repeated eigenspace, as scipy's `X` has
+/// it (2.4737335002579 in both; an arbitrary basis from the eigenvalue solver gave 2.738, the
+/// "11 % gap" recorded before).
 #[test]
 fn robust_assignment_is_no_worse_than_scipy() {
     for case in CASES {
@@ -152,14 +153,8 @@ fn robust_assignment_is_no_worse_than_scipy() {
             "{}",
             case.name
         );
-        let repeated = case
-            .eigenvalues
-            .iter()
-            .enumerate()
-            .any(|(i, e)| case.eigenvalues[..i].contains(e));
-        let margin = if repeated { 1.12 } else { 1.01 };
         assert!(
-            s.reduced_eigenvector_condition() <= margin * case.scipy_condition,
+            s.reduced_eigenvector_condition() <= 1.01 * case.scipy_condition,
             "{}: {} vs scipy {} {}",
             case.name,
             s.reduced_eigenvector_condition(),
