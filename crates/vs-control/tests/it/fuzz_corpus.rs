@@ -5,11 +5,12 @@
 
 use std::path::Path;
 
-use rand::{Rng, SeedableRng};
-
 #[path = "../../../fuzz/src/laws.rs"]
 #[allow(unreachable_pub, dead_code)]
 mod laws;
+#[path = "../../../fuzz/src/random_pass.rs"]
+#[allow(unreachable_pub)]
+mod random_pass;
 #[path = "../../../fuzz/src/shared.rs"]
 #[allow(unreachable_pub, dead_code, missing_docs)]
 mod shared;
@@ -25,14 +26,8 @@ fn the_law_fuzz_seeds_replay_without_failures() {
     assert!(count >= 20, "{count} seeds in {}", dir.display());
 }
 
-/// Seeded random byte strings through the target's checks: not coverage-guided, but a fresh
-/// draw of the input space on every run of the suite.
+/// Seeded random inputs through the target's checks (`crates/fuzz/src/random_pass.rs`).
 #[test]
 fn random_inputs_pass_the_law_checks() {
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(18);
-    for _ in 0..2000 {
-        let len = rng.random_range(0..300);
-        let data: Vec<u8> = (0..len).map(|_| rng.random()).collect();
-        laws::check(&data);
-    }
+    random_pass::random_pass(18, 2000, 300, laws::check);
 }

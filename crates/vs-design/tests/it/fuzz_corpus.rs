@@ -9,14 +9,18 @@ use std::path::Path;
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
-use rand::{Rng, SeedableRng};
 
 #[path = "../../../fuzz/src/placement.rs"]
 #[allow(unreachable_pub, dead_code)]
 mod placement;
+#[path = "../../../fuzz/src/random_pass.rs"]
+#[allow(unreachable_pub)]
+mod random_pass;
 #[path = "../../../fuzz/src/regular_form_surface.rs"]
 #[allow(unreachable_pub, dead_code)]
 mod regular_form_surface;
+
+use random_pass::random_pass;
 #[path = "../../../fuzz/src/shared.rs"]
 #[allow(unreachable_pub, dead_code, missing_docs)]
 mod shared;
@@ -26,33 +30,6 @@ mod state_space;
 #[path = "../../../fuzz/src/surfaces.rs"]
 #[allow(unreachable_pub, dead_code)]
 mod surfaces;
-
-/// Bytes that decode into ordinary values more often than uniform ones do.
-const PALETTE: [u8; 10] = [0x00, 0x01, 0x02, 0x03, 0x10, 0x40, 0x7f, 0x80, 0xc0, 0xff];
-
-/// `runs` seeded random byte strings of up to `max_len` bytes through a target's `check`: not
-/// coverage-guided (that is `crates/fuzz/smoke`), but a draw of the input space in every run of
-/// the suite, with the same checks and the same `arbitrary` decoding as libFuzzer's.
-fn random_pass(seed: u64, runs: usize, max_len: usize, check: fn(&[u8])) {
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    for _ in 0..runs {
-        let len = rng.random_range(0..max_len);
-        // Half the inputs from uniform bytes, half with most bytes from a small palette
-        // (which `arbitrary` decodes into small dimensions, small exact numbers and short
-        // lists, so that more inputs get past the constructors to the checks of an `Ok`).
-        let palette = rng.random_bool(0.5);
-        let data: Vec<u8> = (0..len)
-            .map(|_| {
-                if palette && rng.random_bool(0.8) {
-                    PALETTE[rng.random_range(0..PALETTE.len())]
-                } else {
-                    rng.random()
-                }
-            })
-            .collect();
-        check(&data);
-    }
-}
 
 #[test]
 fn random_inputs_pass_the_state_space_checks() {
@@ -83,16 +60,10 @@ fn the_surface_fuzz_seeds_replay_without_failures() {
     assert!(count >= 20, "{count} seeds in {}", dir.display());
 }
 
-/// Seeded random byte strings through the target's checks: not coverage-guided, but a fresh
-/// draw of the input space on every run of the suite.
+/// Seeded random inputs through the target's checks (`crates/fuzz/src/random_pass.rs`).
 #[test]
 fn random_inputs_pass_the_surface_checks() {
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(18);
-    for _ in 0..600 {
-        let len = rng.random_range(0..400);
-        let data: Vec<u8> = (0..len).map(|_| rng.random()).collect();
-        surfaces::check(&data);
-    }
+    random_pass(18, 600, 400, surfaces::check);
 }
 
 /// The targets' reference SVD (one-sided Jacobi) on matrices whose singular values are known:
