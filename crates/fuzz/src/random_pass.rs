@@ -29,3 +29,23 @@ pub fn random_pass(seed: u64, runs: usize, max_len: usize, check: fn(&[u8])) {
         check(&data);
     }
 }
+
+/// Runs every committed seed of `target` (`crates/fuzz/seeds/TARGET/`, libFuzzer's minimised
+/// corpus) through `check` and returns how many there were.
+pub fn replay_seeds(target: &str, check: fn(&[u8])) -> usize {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../fuzz/seeds")
+        .join(target);
+    let mut count = 0;
+    let entries = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("the seeds of {target} in {}: {e}", dir.display()));
+    for entry in entries {
+        let path = entry
+            .unwrap_or_else(|e| panic!("a seed of {target}: {e}"))
+            .path();
+        let data = std::fs::read(&path).unwrap_or_else(|e| panic!("seed {}: {e}", path.display()));
+        check(&data);
+        count += 1;
+    }
+    count
+}

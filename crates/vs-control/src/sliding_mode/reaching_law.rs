@@ -141,7 +141,17 @@ impl ReachingLaw {
             Self::ConstantRate { rate } => s0 / rate,
             Self::Exponential { rate, decay } => (decay * s0 / rate).ln_1p() / decay,
             Self::PowerRate { rate, exponent } => {
-                s0.powf(1.0 - exponent) / (rate * (1.0 - exponent))
+                if s0 == 0.0 {
+                    return 0.0;
+                }
+                let denominator = rate * (1.0 - exponent);
+                if denominator > 0.0 {
+                    s0.powf(1.0 - exponent) / denominator
+                } else {
+                    // k (1 − α) underflows for the smallest rates (k = 5e-324): divide in
+                    // turn, so that the time is the (possibly infinite) quotient, not 0/0.
+                    s0.powf(1.0 - exponent) / (1.0 - exponent) / rate
+                }
             }
         }
     }

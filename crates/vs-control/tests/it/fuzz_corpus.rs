@@ -3,8 +3,6 @@
 //! `crates/fuzz/src/shared.rs`), so that `cargo test` runs them without libFuzzer; then seeded
 //! random inputs through the same checks.
 
-use std::path::Path;
-
 #[path = "../../../fuzz/src/laws.rs"]
 #[allow(unreachable_pub, dead_code)]
 mod laws;
@@ -17,13 +15,8 @@ mod shared;
 
 #[test]
 fn the_law_fuzz_seeds_replay_without_failures() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/seeds/sliding_laws");
-    let mut count = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        laws::check(&std::fs::read(entry.unwrap().path()).unwrap());
-        count += 1;
-    }
-    assert!(count >= 20, "{count} seeds in {}", dir.display());
+    let count = random_pass::replay_seeds("sliding_laws", laws::check);
+    assert!(count >= 20, "{count} seeds");
 }
 
 /// Seeded random inputs through the target's checks (`crates/fuzz/src/random_pass.rs`).

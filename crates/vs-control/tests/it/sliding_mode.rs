@@ -327,3 +327,25 @@ fn unit_vector_of_a_vector_beyond_the_largest_norm() {
         assert!((x + 1.0 / 3f64.sqrt()).abs() < 1e-15, "{out:?}");
     }
 }
+
+/// Found by the `sliding_laws` fuzz target: with the smallest rate (k = 5e-324) the power-rate
+/// reaching time `|S|^(1−α) / (k (1 − α))` was 0/0 = NaN at S = 0 (k (1 − α) underflows to
+/// 0). It is 0 at S = 0, and elsewhere the quotient taken in turn: `|S|^(1−α)/(1−α)/k`, here
+/// beyond the largest double.
+#[test]
+fn power_rate_reaching_time_with_the_smallest_rate() {
+    let law = ReachingLaw::power_rate(5e-324, 0.75).unwrap();
+    assert_eq!(law.reaching_time(0.0), 0.0);
+    assert_eq!(law.reaching_time(-0.0), 0.0);
+    assert_eq!(law.reaching_time(1.0), f64::INFINITY);
+    // A tiny S keeps a finite time: (1e-300)^0.25 / 0.25 / 5e-324 = 4e-75 / 5e-324.
+    let t = law.reaching_time(1e-300);
+    let expected = 1e-75 / 0.25 / 5e-324;
+    assert!(
+        t.is_finite() && (t - expected).abs() <= 1e-12 * expected,
+        "{t:e}"
+    );
+    // Ordinary parameters are unchanged: the closed form of the module documentation.
+    let ordinary = ReachingLaw::power_rate(2.0, 0.5).unwrap();
+    assert_eq!(ordinary.reaching_time(4.0), 4f64.powf(0.5) / (2.0 * 0.5));
+}

@@ -20,7 +20,7 @@ mod random_pass;
 #[allow(unreachable_pub, dead_code)]
 mod regular_form_surface;
 
-use random_pass::random_pass;
+use random_pass::{random_pass, replay_seeds};
 #[path = "../../../fuzz/src/shared.rs"]
 #[allow(unreachable_pub, dead_code, missing_docs)]
 mod shared;
@@ -30,6 +30,20 @@ mod state_space;
 #[path = "../../../fuzz/src/surfaces.rs"]
 #[allow(unreachable_pub, dead_code)]
 mod surfaces;
+
+/// The committed seeds of the three targets (libFuzzer's minimised corpus after a short
+/// coverage-guided run, `crates/fuzz/smoke`) through their checks.
+#[test]
+fn the_design_fuzz_seeds_replay_without_failures() {
+    for (target, check) in [
+        ("state_space", state_space::check as fn(&[u8])),
+        ("placement", placement::check),
+        ("regular_form_surface", regular_form_surface::check),
+    ] {
+        let count = replay_seeds(target, check);
+        assert!(count >= 100, "{count} seeds of {target}");
+    }
+}
 
 #[test]
 fn random_inputs_pass_the_state_space_checks() {
