@@ -172,11 +172,14 @@ fn chains_of_integrators_are_placed_accurately_or_refused() {
     let limits = [(3, 24, 25), (4, 13, 16), (5, 8, 10), (6, 4, 6)];
     for (n, all_placed, all_refused) in limits {
         let poles = ladder(n);
+        // Success is monotone in the conditioning: a method that refused at some k refuses
+        // at every larger k (the issue found the robust method's success non-monotone).
+        let mut refused_before = [false; METHODS.len()];
         for k in 1..=24 {
             let (a, b, scales) = chain(n, k);
             let condition = 2f64.powi(k * (n as i32 - 1));
             let mut row = format!("n = {n}, cond 𝒞 = {condition:.1e}:");
-            for method in METHODS {
+            for (index, method) in METHODS.into_iter().enumerate() {
                 let outcome = classify(
                     place_poles(a.as_ref(), b.as_ref(), &poles, &options(method)),
                     |p| balanced_closed_loop_eigenvalues(&a, &b, p.gain(), &scales),
@@ -185,6 +188,12 @@ fn chains_of_integrators_are_placed_accurately_or_refused() {
                 row += &format!(" {method:?} {outcome:?};");
                 let what = format!("n = {n}, k = {k}, {method:?}");
                 check_placed(&outcome, &what);
+                let placed = matches!(outcome, Outcome::Placed { .. });
+                assert!(
+                    !(placed && refused_before[index]),
+                    "{what}: placed after a refusal at better conditioning"
+                );
+                refused_before[index] |= !placed;
                 if k <= all_placed {
                     assert!(matches!(outcome, Outcome::Placed { .. }), "{what}");
                 }
