@@ -18,12 +18,10 @@
 
 use super::shared::{
     ABS_FLOOR, CHECK_SCALE_LIMIT, Num, PoleRequest, all_finite, assert_places, checkable, dim,
-    distance, frobenius, matrix, poles, product, sigma_min_shifted, smallest_singular_value,
-    value_or,
+    distance, frobenius, matrix, poles, product, rosenbrock_sigma_min, sigma_min_shifted, value_or,
 };
 use arbitrary::{Arbitrary, Unstructured};
 use faer::{Mat, MatRef};
-use num_complex::Complex64;
 use vs_design::dense::eigenvalues;
 use vs_design::regular_form::{RegularForm, RegularFormOptions};
 use vs_design::switching_surface::{SwitchingSurfaceOptions, design_switching_surface};
@@ -118,32 +116,6 @@ fn check_regular_form(
             }
         }
     }
-}
-
-/// Smallest singular value of the Rosenbrock matrix `[[A − λI, B], [C, 0]]`.
-fn rosenbrock_sigma_min(
-    a: MatRef<'_, f64>,
-    b: MatRef<'_, f64>,
-    c: MatRef<'_, f64>,
-    lambda: Complex64,
-) -> Option<f64> {
-    let n = a.nrows();
-    let m = b.ncols();
-    let shifted = nalgebra::DMatrix::<Complex64>::from_fn(n + m, n + m, |i, j| {
-        let entry = match (i < n, j < n) {
-            (true, true) => a[(i, j)],
-            (true, false) => b[(i, j - n)],
-            (false, true) => c[(i - n, j)],
-            (false, false) => 0.0,
-        };
-        let shift = if i == j && i < n {
-            lambda
-        } else {
-            Complex64::new(0.0, 0.0)
-        };
-        Complex64::new(entry, 0.0) - shift
-    });
-    smallest_singular_value(&shifted)
 }
 
 /// The target's calls and checks on one structured input.

@@ -489,3 +489,30 @@ fn augment(
 pub fn to_nalgebra(m: MatRef<'_, f64>) -> DMatrix<f64> {
     DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)])
 }
+
+/// Smallest singular value of the Rosenbrock matrix `[[A − λI, B], [C, 0]]` (`None` where
+/// the reference SVD cannot answer).
+pub fn rosenbrock_sigma_min(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    lambda: Complex64,
+) -> Option<f64> {
+    let n = a.nrows();
+    let m = b.ncols();
+    let pencil = DMatrix::<Complex64>::from_fn(n + m, n + m, |i, j| {
+        let entry = match (i < n, j < n) {
+            (true, true) => a[(i, j)],
+            (true, false) => b[(i, j - n)],
+            (false, true) => c[(i - n, j)],
+            (false, false) => 0.0,
+        };
+        let shift = if i == j && i < n {
+            lambda
+        } else {
+            Complex64::new(0.0, 0.0)
+        };
+        Complex64::new(entry, 0.0) - shift
+    });
+    smallest_singular_value(&pencil)
+}

@@ -39,7 +39,8 @@ use vs_design::sliding::SlidingAnalysis;
 
 use super::shared::{
     ABS_FLOOR, CHECK_SCALE_LIMIT, Num, PoleRequest, all_finite, bottleneck_distance, checkable,
-    dim, distance, frobenius, matrix, poles, product, smallest_singular_value, value_or,
+    dim, distance, frobenius, matrix, poles, product, rosenbrock_sigma_min,
+    smallest_singular_value, value_or,
 };
 
 #[derive(Debug, Arbitrary)]
@@ -197,32 +198,6 @@ fn check_requested(
 
 fn to_complex(m: MatRef<'_, f64>) -> DMatrix<Complex64> {
     DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| Complex64::new(m[(i, j)], 0.0))
-}
-
-/// Smallest singular value of the Rosenbrock matrix `[[A − λI, B], [C, 0]]`.
-fn rosenbrock_sigma_min(
-    a: MatRef<'_, f64>,
-    b: MatRef<'_, f64>,
-    c: MatRef<'_, f64>,
-    lambda: Complex64,
-) -> Option<f64> {
-    let n = a.nrows();
-    let m = b.ncols();
-    let pencil = DMatrix::<Complex64>::from_fn(n + m, n + m, |i, j| {
-        let entry = match (i < n, j < n) {
-            (true, true) => a[(i, j)],
-            (true, false) => b[(i, j - n)],
-            (false, true) => c[(i - n, j)],
-            (false, false) => 0.0,
-        };
-        let shift = if i == j && i < n {
-            lambda
-        } else {
-            Complex64::new(0.0, 0.0)
-        };
-        Complex64::new(entry, 0.0) - shift
-    });
-    smallest_singular_value(&pencil)
 }
 
 /// The desired vectors of an eigenstructure request: one per pole, n entries each; the second

@@ -229,7 +229,8 @@ fn groups(poles: &[Complex64]) -> Result<Vec<Group>, DesignError> {
     Ok(out)
 }
 
-fn to_complex(m: MatRef<'_, f64>) -> Mat<c64> {
+/// A real matrix as a complex one.
+pub(crate) fn to_complex(m: MatRef<'_, f64>) -> Mat<c64> {
     Mat::from_fn(m.nrows(), m.ncols(), |i, j| c64::new(m[(i, j)], 0.0))
 }
 

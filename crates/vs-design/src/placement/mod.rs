@@ -637,7 +637,7 @@ pub(crate) fn eigenvector_condition(m: MatRef<'_, f64>) -> Result<f64, DesignErr
             continue;
         };
         // ‖M Q − λ̄ Q‖_F for the candidate basis.
-        let mq = to_complex(m) * &q;
+        let mq = crate::eigenstructure::to_complex(m) * &q;
         let residual = (&mq - &q * faer::Scale(lambda)).norm_l2();
         if residual <= MULTIPLICITY_TOLERANCE * m_norm {
             for (col, &j) in group.iter().enumerate() {
@@ -703,11 +703,6 @@ fn orthonormal_columns(v: MatRef<'_, Complex64>, group: &[usize]) -> Option<Mat<
         }
     }
     Some(q)
-}
-
-/// A real matrix as a complex one.
-fn to_complex(m: MatRef<'_, f64>) -> Mat<Complex64> {
-    Mat::from_fn(m.nrows(), m.ncols(), |i, j| Complex64::new(m[(i, j)], 0.0))
 }
 
 /// 2-norm condition number σ_max / σ_min of a complex square matrix.
